@@ -20,7 +20,9 @@ prints the median wall time of
   where both run;
 
 and the residual evaluations per solve of the bracketed search at tolerance 1e-12 (points per
-station, the two bracket ends included). Also the time of one
+station, the two bracket ends included; the most any station took). For one flight condition it
+also prints what an optimiser pays: the mean model evaluation and gradient inside a short SLSQP run
+(see ``slsqp_costs``). Also the time of one
 polar evaluation on the station array, so that one sees what share the polar takes, and
 OpenMDAO's own cost for a problem of the single-condition size (a trivial component with the same
 inputs, outputs and dense partials). The last lines compare the best configuration with the targets
@@ -37,6 +39,8 @@ Usage: ``python benchmarks/bench_bem.py [--airfoil NAME|analytic] [--repeats N] 
 """
 
 import argparse
+import contextlib
+import io
 import os
 import time
 import warnings
@@ -121,6 +125,48 @@ def framework_floor(num_radial, repeats):
     problem.setup(mode="rev")
     problem.run_model()
     return median_time(problem.run_model, repeats), median_time(problem.compute_totals, repeats)
+
+
+def slsqp_costs(polar, num_radial, fused, iterations=15):
+    """Mean wall time (s) of one model evaluation and of one gradient inside an SLSQP run.
+
+    What an optimiser pays per iteration, from OpenMDAO's own DriverResult (model_time /
+    model_evals, deriv_time / deriv_evals): ScipyOptimizeDriver calls the model's
+    run_solve_nonlinear and a total Jacobian it sets up once, not Problem.run_model and
+    Problem.compute_totals, which repeat OpenMDAO's set-up (final_setup, a new total-Jacobian
+    object) on every call. One hovering condition of the benchmark rotor: minimise power for 300 N
+    of thrust over the same seven inputs, with torque, efficiency and figure of merit as (inactive)
+    constraints, so that the Jacobian is that of compute_totals above; ``iterations`` SLSQP
+    iterations after one run_model and compute_totals (numba's kernels loaded).
+    """
+    problem = om.Problem(reports=False)
+    problem.model.add_subsystem(
+        "bem", BEMGroup(num_nodes=1, num_radial=num_radial, num_blades=3, airfoil=polar, fused=fused),
+        promotes=["*"])
+    problem.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=iterations, tol=1e-12, disp=False)
+    bounds = {"chord": (0.03, 0.2, "m"), "twist": (0.0, 1.0, "rad"), "rotor_radius": (0.7, 0.8, "m"),
+              "hub_radius": (0.1, 0.2, "m"), "rpm": (1800.0, 2400.0, "rpm"), "Vx": (0.0, 1.0, "m/s"),
+              "altitude": (0.0, 500.0, "m")}
+    for name, (lower, upper, units) in bounds.items():
+        problem.model.add_design_var(name, lower=lower, upper=upper, units=units)
+    problem.model.add_objective("power", ref=1e3)
+    problem.model.add_constraint("thrust", lower=300.0, ref=100.0)
+    problem.model.add_constraint("torque", upper=1e4)
+    problem.model.add_constraint("efficiency", upper=10.0)
+    problem.model.add_constraint("figure_of_merit", upper=10.0)
+    problem.setup(mode="rev")
+    problem.set_val("rotor_radius", 0.75, units="m")
+    problem.set_val("hub_radius", 0.15, units="m")
+    problem.set_val("chord", np.linspace(0.12, 0.06, num_radial), units="m")
+    problem.set_val("twist", np.linspace(32.0, 12.0, num_radial), units="deg")
+    problem.set_val("rpm", 2095.0, units="rpm")
+    problem.set_val("Vx", 0.5, units="m/s")
+    problem.run_model()
+    problem.compute_totals()
+    with contextlib.redirect_stdout(io.StringIO()):  # "iteration limit reached": on purpose
+        problem.run_driver()
+    result = problem.driver.result
+    return result.model_time / result.model_evals, result.deriv_time / result.deriv_evals
 
 
 def known_coloring(problem, num_nodes, wrt_names):
@@ -281,11 +327,15 @@ def main(argv=None):
     floor_run, floor_totals = framework_floor(25, args.repeats)
     print(f"OpenMDAO's own floor, one trivial component with the same inputs and outputs (1 x 25): "
           f"run_model {1e3 * floor_run:.2f} ms, totals {1e3 * floor_totals:.2f} ms")
+    slsqp = {form: slsqp_costs(polar, 25, form == "fused") for form in FORMULATIONS}
+    for form, (model, gradient) in slsqp.items():
+        print(f"{form}: inside SLSQP (1 x 25, ScipyOptimizeDriver's DriverResult): model evaluation "
+              f"{1e3 * model:.2f} ms + gradient {1e3 * gradient:.2f} ms = {1e3 * (model + gradient):.2f} ms")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     for form in FORMULATIONS:
         single, single_mode, _ = results[1, 25, form]
         print(f"{form}: target 1 x 25 run_model + totals < {TARGET_SINGLE_MS} ms: {single:.2f} ms "
-              f"({single_mode})")
+              f"({single_mode}); inside SLSQP {1e3 * sum(slsqp[form]):.2f} ms")
         if (100, 25, form) in results:
             per, mode, _ = results[100, 25, form]
             print(f"{form}: target 100 x 25 < {TARGET_PER_CONDITION_MS} ms per condition: {per:.3f} ms "

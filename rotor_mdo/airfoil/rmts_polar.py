@@ -317,17 +317,21 @@ class RmtsPolar(Polar):
         inside = None
         if log_re.size and (log_re.min() < low or log_re.max() > high):
             inside = (log_re >= low) & (log_re <= high)
-            if not self._warned_re_range:
-                self._warned_re_range = True
-                outside = Re[~inside]
-                warnings.warn(
-                    f"{self.name}: Re from {outside.min():.4g} to {outside.max():.4g} lies outside the data "
-                    f"range {self.re_range[0]:.4g} .. {self.re_range[1]:.4g}; the polar is evaluated at the "
-                    "nearest end of the range with zero Re derivatives (warned once per polar)",
-                    RuntimeWarning, stacklevel=3)
+            self.warn_outside_re_range(Re[~inside], stacklevel=4)
             log_re = np.minimum(np.maximum(log_re, low), high)
         wrapped = alpha - TWO_PI * np.ceil((alpha - np.pi) / TWO_PI)  # wrap_angle, for real input
         return wrapped, log_re, Re, inside
+
+    def warn_outside_re_range(self, outside, stacklevel=2):
+        """The RuntimeWarning (once per polar) that Reynolds numbers ``outside`` (non-empty) lie
+        beyond :attr:`re_range`, where the polar is that of the nearest end of the range."""
+        if not self._warned_re_range:
+            self._warned_re_range = True
+            warnings.warn(
+                f"{self.name}: Re from {outside.min():.4g} to {outside.max():.4g} lies outside the data "
+                f"range {self.re_range[0]:.4g} .. {self.re_range[1]:.4g}; the polar is evaluated at the "
+                "nearest end of the range with zero Re derivatives (warned once per polar)",
+                RuntimeWarning, stacklevel=stacklevel + 1)
 
     def _dlogre_dre(self, Re, inside):
         dlogre_dre = 1.0 / (Re * LN_10)

@@ -1,5 +1,7 @@
 """AtmosphereComp: density, dynamic viscosity and speed of sound of the ISA troposphere."""
 
+from typing import NamedTuple
+
 import numpy as np
 import openmdao.api as om
 
@@ -59,35 +61,55 @@ class AtmosphereComp(om.ExplicitComponent):
         self.declare_partials(["density", "dynamic_viscosity", "speed_of_sound"], "altitude",
                               diagonal=True)
 
-    def _state(self, altitude):
-        """Temperature, its altitude derivative, and the other properties."""
-        require_finite(self, "altitude", altitude)
-        geopotential = EARTH_RADIUS * altitude / (EARTH_RADIUS + altitude)
-        bad = (np.real(geopotential) < TROPOSPHERE_LOWEST) | (np.real(geopotential) > TROPOSPHERE_TOP)
-        if np.any(bad):
-            raise om.AnalysisError(
-                f"{self.pathname}: input 'altitude' = {float(np.real(altitude[bad][0]))!r} m is outside the "
-                f"ISA troposphere ({TROPOSPHERE_LOWEST} m to {TROPOSPHERE_TOP} m geopotential)")
-        temperature = SEA_LEVEL_TEMPERATURE - LAPSE_RATE * geopotential
-        dtemperature = -LAPSE_RATE * (EARTH_RADIUS / (EARTH_RADIUS + altitude)) ** 2
-        exponent = STANDARD_GRAVITY / (LAPSE_RATE * GAS_CONSTANT_AIR)
-        pressure = SEA_LEVEL_PRESSURE * (temperature / SEA_LEVEL_TEMPERATURE) ** exponent
-        density = pressure / (GAS_CONSTANT_AIR * temperature)
-        viscosity = (SUTHERLAND_BETA * temperature**1.5
-                     / (temperature + SUTHERLAND_TEMPERATURE))
-        sound = np.sqrt(HEAT_CAPACITY_RATIO * GAS_CONSTANT_AIR * temperature)
-        return temperature, dtemperature, exponent, density, viscosity, sound
-
     def compute(self, inputs, outputs):
-        _, _, _, density, viscosity, sound = self._state(inputs["altitude"])
-        outputs["density"] = density
-        outputs["dynamic_viscosity"] = viscosity
-        outputs["speed_of_sound"] = sound
+        air = isa_troposphere(inputs["altitude"], self)
+        outputs["density"] = air.density
+        outputs["dynamic_viscosity"] = air.dynamic_viscosity
+        outputs["speed_of_sound"] = air.speed_of_sound
 
     def compute_partials(self, inputs, partials):
-        temperature, dtemperature, exponent, density, viscosity, sound = self._state(
-            inputs["altitude"])
-        partials["density", "altitude"] = density * (exponent - 1.0) / temperature * dtemperature
-        partials["dynamic_viscosity", "altitude"] = viscosity * (
-            1.5 / temperature - 1.0 / (temperature + SUTHERLAND_TEMPERATURE)) * dtemperature
-        partials["speed_of_sound", "altitude"] = 0.5 * sound / temperature * dtemperature
+        air = isa_troposphere(inputs["altitude"], self)
+        partials["density", "altitude"] = air.d_density
+        partials["dynamic_viscosity", "altitude"] = air.d_dynamic_viscosity
+        partials["speed_of_sound", "altitude"] = air.d_speed_of_sound
+
+
+class AirProperties(NamedTuple):
+    """Air properties at each flight condition and their derivatives along geometric altitude."""
+
+    density: np.ndarray  # kg/m**3
+    dynamic_viscosity: np.ndarray  # Pa*s
+    speed_of_sound: np.ndarray  # m/s
+    d_density: np.ndarray  # kg/m**4
+    d_dynamic_viscosity: np.ndarray  # Pa*s/m
+    d_speed_of_sound: np.ndarray  # 1/s
+
+
+def isa_troposphere(altitude, component):
+    """ISA troposphere at geometric ``altitude`` (m), as AtmosphereComp describes; complex-step safe.
+
+    Raises
+    ------
+    om.AnalysisError
+        For a non-finite altitude or one outside the troposphere, naming ``component``.
+    """
+    require_finite(component, "altitude", altitude)
+    pathname = component.pathname
+    geopotential = EARTH_RADIUS * altitude / (EARTH_RADIUS + altitude)
+    bad = (np.real(geopotential) < TROPOSPHERE_LOWEST) | (np.real(geopotential) > TROPOSPHERE_TOP)
+    if np.any(bad):
+        raise om.AnalysisError(
+            f"{pathname}: input 'altitude' = {float(np.real(altitude[bad][0]))!r} m is outside the "
+            f"ISA troposphere ({TROPOSPHERE_LOWEST} m to {TROPOSPHERE_TOP} m geopotential)")
+    temperature = SEA_LEVEL_TEMPERATURE - LAPSE_RATE * geopotential
+    dtemperature = -LAPSE_RATE * (EARTH_RADIUS / (EARTH_RADIUS + altitude)) ** 2
+    exponent = STANDARD_GRAVITY / (LAPSE_RATE * GAS_CONSTANT_AIR)
+    pressure = SEA_LEVEL_PRESSURE * (temperature / SEA_LEVEL_TEMPERATURE) ** exponent
+    density = pressure / (GAS_CONSTANT_AIR * temperature)
+    viscosity = SUTHERLAND_BETA * temperature**1.5 / (temperature + SUTHERLAND_TEMPERATURE)
+    sound = np.sqrt(HEAT_CAPACITY_RATIO * GAS_CONSTANT_AIR * temperature)
+    return AirProperties(
+        density, viscosity, sound,
+        density * (exponent - 1.0) / temperature * dtemperature,
+        viscosity * (1.5 / temperature - 1.0 / (temperature + SUTHERLAND_TEMPERATURE)) * dtemperature,
+        0.5 * sound / temperature * dtemperature)

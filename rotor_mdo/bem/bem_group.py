@@ -38,7 +38,7 @@ class BEMGroup(om.Group):
     -> angle of attack -> PolarComp -> loads -> rotor integrals -> performance. There is no feedback
     loop: the group runs once (``NonlinearRunOnce``, ``LinearRunOnce``) and PhiComp's own
     ``solve_linear`` makes the totals exact. With ``fused=True`` one
-    :class:`~rotor_mdo.bem.fused_rotor_comp.FusedRotorComp` replaces geometry to rotor integrals
+    :class:`~rotor_mdo.bem.fused_rotor_comp.FusedRotorComp` replaces atmosphere to performance
     (same physics code, same results and totals; faster, but the per-station quantities are then
     values in ``<group>.rotor.station_values`` rather than variables).
 
@@ -74,10 +74,13 @@ class BEMGroup(om.Group):
         self.options.declare("max_iterations", types=int, default=100, lower=1,
                              desc="iteration cap of the bracketed search")
         self.options.declare("fused", types=bool, default=False,
-                             desc="one FusedRotorComp from geometry to rotor totals instead of the "
-                                  "chain of components: the same results and derivatives, 2.5-3x "
-                                  "faster with many flight conditions, without the per-station "
-                                  "variables")
+                             desc="one FusedRotorComp from atmosphere to performance instead of the "
+                                  "chain of components: the same results and derivatives, 2-3x "
+                                  "faster, without the per-station variables")
+        self.options.declare("compiled", types=bool, default=True,
+                             desc="use the numba-compiled station kernels "
+                                  "(rotor_mdo.bem.compiled_stations) where they apply: real inputs "
+                                  "and an RMTS polar with uniform knots")
 
     def setup(self):
         opt = self.options
@@ -106,18 +109,19 @@ class BEMGroup(om.Group):
                               y_cp_val=np.full(ncp, 0.3))
             self.add_subsystem("blade_spline", spline, promotes=["*"])
 
-        if opt["atmosphere"] == "isa":
-            self.add_subsystem("atmosphere", AtmosphereComp(num_nodes=nn), promotes=["*"])
         if opt["fused"]:
             self.add_subsystem(
                 "rotor", FusedRotorComp(**shape_opts, **loss_opts, polar=polar,
-                                        tolerance=opt["tolerance"],
-                                        max_iterations=opt["max_iterations"]), promotes=["*"])
+                                        atmosphere=opt["atmosphere"], tolerance=opt["tolerance"],
+                                        max_iterations=opt["max_iterations"],
+                                        compiled=opt["compiled"]), promotes=["*"])
         else:
+            if opt["atmosphere"] == "isa":
+                self.add_subsystem("atmosphere", AtmosphereComp(num_nodes=nn), promotes=["*"])
             self._add_station_chain(polar, shape_opts, loss_opts, rotor_inputs)
-        self.add_subsystem("performance", PerformanceComp(num_nodes=nn),
-                           promotes=["thrust", "torque", "thrust_star", "axial_momentum_power",
-                                     "Vx", "rpm", "density", "rotor_radius", *PERFORMANCE_OUTPUTS])
+            self.add_subsystem("performance", PerformanceComp(num_nodes=nn),
+                               promotes=["thrust", "torque", "thrust_star", "axial_momentum_power",
+                                         "Vx", "rpm", "density", "rotor_radius", *PERFORMANCE_OUTPUTS])
 
         self.set_input_defaults("rpm", val=np.full(nn, 1000.0), units="rpm")
         self.set_input_defaults("Vx", val=np.zeros(nn), units="m/s")
@@ -142,7 +146,7 @@ class BEMGroup(om.Group):
                            promotes=[*inflow_inputs, "axial_velocity", "tangential_velocity", "Re"])
         self.add_subsystem(
             "phi", PhiComp(**shape_opts, **loss_opts, polar=polar, tolerance=opt["tolerance"],
-                           max_iterations=opt["max_iterations"]),
+                           max_iterations=opt["max_iterations"], compiled=opt["compiled"]),
             promotes=["sigma", "twist", "radius", "axial_velocity", "tangential_velocity", "Re",
                       "phi", *rotor_inputs])
         self.add_subsystem("angle_of_attack", AngleOfAttackComp(**shape_opts),

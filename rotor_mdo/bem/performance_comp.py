@@ -75,7 +75,7 @@ class PerformanceComp(om.ExplicitComponent):
     def setup_partials(self):
         nodes = np.arange(self.options["num_nodes"])
         self._keys = []
-        values = self._metrics(*self._sample_inputs())[1]
+        values = performance_metrics(*self._sample_inputs())[1]
         for (output, name) in values:
             if name == "rotor_radius":
                 self.declare_partials(output, name, rows=nodes, cols=np.zeros_like(nodes))
@@ -87,81 +87,13 @@ class PerformanceComp(om.ExplicitComponent):
         one = np.ones(1)
         return one, one, one, one, one, one, one, 1.0
 
-    def _metrics(self, T, Q, Ts, Pax, Vx, omega, rho, R):
-        """Outputs and their partials as {output: value}, {(output, input): derivative}."""
-        n = omega / (2.0 * np.pi)
-        D = 2.0 * R
-        area = np.pi * R * R
-        P = omega * Q
-        abs_sqrt_T = np.sqrt(np.where(np.real(T) < 0, -T, T))
-        ideal_scale = np.sqrt(2.0 * rho * area)
-        tip_speed = omega * R
-        out = {
-            "power": P,
-            "efficiency": Vx * T / P,
-            "figure_of_merit": T * abs_sqrt_T / (P * ideal_scale),
-            "CT": T / (rho * n**2 * D**4),
-            "CQ": Q / (rho * n**2 * D**5),
-            "CP": P / (rho * n**3 * D**5),
-            "advance_ratio": Vx / (n * D),
-            "eta_1": Vx * T / Pax,
-            "eta_2": Ts * Pax / (P * T),
-            "eta_3": T / Ts,
-            "CT_rotorcraft": T / (rho * area * tip_speed**2),
-            "CQ_rotorcraft": Q / (rho * area * tip_speed**2 * R),
-        }
-        o = out
-        d = {
-            ("power", "torque"): omega, ("power", "rpm"): Q,
-            ("efficiency", "Vx"): T / P, ("efficiency", "thrust"): Vx / P,
-            ("efficiency", "torque"): -o["efficiency"] / Q,
-            ("efficiency", "rpm"): -o["efficiency"] / omega,
-            ("figure_of_merit", "thrust"): 1.5 * abs_sqrt_T / (P * ideal_scale),
-            ("figure_of_merit", "torque"): -o["figure_of_merit"] / Q,
-            ("figure_of_merit", "rpm"): -o["figure_of_merit"] / omega,
-            ("figure_of_merit", "density"): -0.5 * o["figure_of_merit"] / rho,
-            ("figure_of_merit", "rotor_radius"): -o["figure_of_merit"] / R,
-            ("CT", "thrust"): 1.0 / (rho * n**2 * D**4), ("CT", "density"): -o["CT"] / rho,
-            ("CT", "rpm"): -2.0 * o["CT"] / omega, ("CT", "rotor_radius"): -4.0 * o["CT"] / R,
-            ("CQ", "torque"): 1.0 / (rho * n**2 * D**5), ("CQ", "density"): -o["CQ"] / rho,
-            ("CQ", "rpm"): -2.0 * o["CQ"] / omega, ("CQ", "rotor_radius"): -5.0 * o["CQ"] / R,
-            ("CP", "torque"): omega / (rho * n**3 * D**5), ("CP", "density"): -o["CP"] / rho,
-            ("CP", "rpm"): -2.0 * o["CP"] / omega, ("CP", "rotor_radius"): -5.0 * o["CP"] / R,
-            ("advance_ratio", "Vx"): 1.0 / (n * D),
-            ("advance_ratio", "rpm"): -o["advance_ratio"] / omega,
-            ("advance_ratio", "rotor_radius"): -o["advance_ratio"] / R,
-            ("eta_1", "Vx"): T / Pax, ("eta_1", "thrust"): Vx / Pax,
-            ("eta_1", "axial_momentum_power"): -o["eta_1"] / Pax,
-            ("eta_2", "thrust_star"): Pax / (P * T),
-            ("eta_2", "axial_momentum_power"): Ts / (P * T),
-            ("eta_2", "torque"): -o["eta_2"] / Q, ("eta_2", "rpm"): -o["eta_2"] / omega,
-            ("eta_2", "thrust"): -o["eta_2"] / T,
-            ("eta_3", "thrust"): 1.0 / Ts, ("eta_3", "thrust_star"): -o["eta_3"] / Ts,
-            ("CT_rotorcraft", "thrust"): 1.0 / (rho * area * tip_speed**2),
-            ("CT_rotorcraft", "density"): -o["CT_rotorcraft"] / rho,
-            ("CT_rotorcraft", "rpm"): -2.0 * o["CT_rotorcraft"] / omega,
-            ("CT_rotorcraft", "rotor_radius"): -4.0 * o["CT_rotorcraft"] / R,
-            ("CQ_rotorcraft", "torque"): 1.0 / (rho * area * tip_speed**2 * R),
-            ("CQ_rotorcraft", "density"): -o["CQ_rotorcraft"] / rho,
-            ("CQ_rotorcraft", "rpm"): -2.0 * o["CQ_rotorcraft"] / omega,
-            ("CQ_rotorcraft", "rotor_radius"): -5.0 * o["CQ_rotorcraft"] / R,
-        }
-        return out, d
-
-    def _evaluate(self, inputs):
+    def _evaluate(self, inputs, with_partials=True):
         values = [inputs[name] for name in NODE_INPUTS] + [inputs["rotor_radius"][0]]
-        T, Q, Ts, Pax = values[:4]
-        for name, value in (("thrust", T), ("torque", Q), ("thrust_star", Ts),
-                            ("axial_momentum_power", Pax)):
-            if np.any(np.real(value) == 0):
-                raise om.AnalysisError(
-                    f"{self.pathname}: '{name}' is zero at flight condition(s) "
-                    f"{np.flatnonzero(np.real(value) == 0).tolist()}: the efficiencies and the figure"
-                    " of merit are undefined there")
-        return self._metrics(*values)
+        check_rotor_totals(self.pathname, *values[:4])
+        return performance_metrics(*values, with_partials=with_partials)
 
     def compute(self, inputs, outputs):
-        out, _ = self._evaluate(inputs)
+        out, _ = self._evaluate(inputs, with_partials=False)
         for name, value in out.items():
             outputs[name] = value
 
@@ -171,3 +103,90 @@ class PerformanceComp(om.ExplicitComponent):
         for key in self._keys:
             value = derivatives[key]
             partials[key] = value if np.shape(value) == shape else np.broadcast_to(value, shape)
+
+
+def performance_metrics(T, Q, Ts, Pax, Vx, omega, rho, R, with_partials=True):
+    """PerformanceComp's outputs and partials: {output: value}, {(output, input): derivative}.
+
+    Arguments are its inputs (T, Q, T*, P_axial, Vx, Omega, rho per flight condition, R scalar),
+    in SI units; the derivative keys name the inputs as PerformanceComp does (None without
+    ``with_partials``). Written with shared reciprocals: it runs at every evaluation of
+    FusedRotorComp, where the arrays are short and each numpy operation costs more than its
+    arithmetic.
+    """
+    n = omega / (2.0 * np.pi)
+    D = 2.0 * R
+    area = np.pi * R * R
+    P = omega * Q
+    inv_P, inv_T, inv_Ts, inv_Pax = 1.0 / P, 1.0 / T, 1.0 / Ts, 1.0 / Pax
+    abs_sqrt_T = np.sqrt(np.where(np.real(T) < 0, -T, T))
+    inv_ideal_scale = 1.0 / np.sqrt(2.0 * rho * area)
+    inv_rho_n2 = 1.0 / (rho * n * n)  # 1 / (rho n^2)
+    ct_scale = inv_rho_n2 / D**4  # CT = T ct_scale
+    cq_scale = ct_scale / D  # CQ = Q cq_scale
+    cp_scale = cq_scale / n  # CP = P cp_scale
+    rc_scale = 1.0 / (rho * area * (omega * R) ** 2)  # CT_rotorcraft = T rc_scale
+    out = {
+        "power": P,
+        "efficiency": Vx * T * inv_P,
+        "figure_of_merit": T * abs_sqrt_T * inv_P * inv_ideal_scale,
+        "CT": T * ct_scale,
+        "CQ": Q * cq_scale,
+        "CP": P * cp_scale,
+        "advance_ratio": Vx / (n * D),
+        "eta_1": Vx * T * inv_Pax,
+        "eta_2": Ts * Pax * inv_P * inv_T,
+        "eta_3": T * inv_Ts,
+        "CT_rotorcraft": T * rc_scale,
+        "CQ_rotorcraft": Q * rc_scale / R,
+    }
+    if not with_partials:
+        return out, None
+    o = out
+    inv_omega, inv_rho, inv_R = 1.0 / omega, 1.0 / rho, 1.0 / R
+    d = {
+        ("power", "torque"): omega, ("power", "rpm"): Q,
+        ("efficiency", "Vx"): T * inv_P, ("efficiency", "thrust"): Vx * inv_P,
+        ("efficiency", "torque"): -o["efficiency"] / Q,
+        ("efficiency", "rpm"): -o["efficiency"] * inv_omega,
+        ("figure_of_merit", "thrust"): 1.5 * abs_sqrt_T * inv_P * inv_ideal_scale,
+        ("figure_of_merit", "torque"): -o["figure_of_merit"] / Q,
+        ("figure_of_merit", "rpm"): -o["figure_of_merit"] * inv_omega,
+        ("figure_of_merit", "density"): -0.5 * o["figure_of_merit"] * inv_rho,
+        ("figure_of_merit", "rotor_radius"): -o["figure_of_merit"] * inv_R,
+        ("CT", "thrust"): ct_scale, ("CT", "density"): -o["CT"] * inv_rho,
+        ("CT", "rpm"): -2.0 * o["CT"] * inv_omega, ("CT", "rotor_radius"): -4.0 * o["CT"] * inv_R,
+        ("CQ", "torque"): cq_scale, ("CQ", "density"): -o["CQ"] * inv_rho,
+        ("CQ", "rpm"): -2.0 * o["CQ"] * inv_omega, ("CQ", "rotor_radius"): -5.0 * o["CQ"] * inv_R,
+        ("CP", "torque"): omega * cp_scale, ("CP", "density"): -o["CP"] * inv_rho,
+        ("CP", "rpm"): -2.0 * o["CP"] * inv_omega, ("CP", "rotor_radius"): -5.0 * o["CP"] * inv_R,
+        ("advance_ratio", "Vx"): 1.0 / (n * D),
+        ("advance_ratio", "rpm"): -o["advance_ratio"] * inv_omega,
+        ("advance_ratio", "rotor_radius"): -o["advance_ratio"] * inv_R,
+        ("eta_1", "Vx"): T * inv_Pax, ("eta_1", "thrust"): Vx * inv_Pax,
+        ("eta_1", "axial_momentum_power"): -o["eta_1"] * inv_Pax,
+        ("eta_2", "thrust_star"): Pax * inv_P * inv_T,
+        ("eta_2", "axial_momentum_power"): Ts * inv_P * inv_T,
+        ("eta_2", "torque"): -o["eta_2"] / Q, ("eta_2", "rpm"): -o["eta_2"] * inv_omega,
+        ("eta_2", "thrust"): -o["eta_2"] * inv_T,
+        ("eta_3", "thrust"): inv_Ts, ("eta_3", "thrust_star"): -o["eta_3"] * inv_Ts,
+        ("CT_rotorcraft", "thrust"): rc_scale,
+        ("CT_rotorcraft", "density"): -o["CT_rotorcraft"] * inv_rho,
+        ("CT_rotorcraft", "rpm"): -2.0 * o["CT_rotorcraft"] * inv_omega,
+        ("CT_rotorcraft", "rotor_radius"): -4.0 * o["CT_rotorcraft"] * inv_R,
+        ("CQ_rotorcraft", "torque"): rc_scale / R,
+        ("CQ_rotorcraft", "density"): -o["CQ_rotorcraft"] * inv_rho,
+        ("CQ_rotorcraft", "rpm"): -2.0 * o["CQ_rotorcraft"] * inv_omega,
+        ("CQ_rotorcraft", "rotor_radius"): -5.0 * o["CQ_rotorcraft"] * inv_R,
+    }
+    return out, d
+
+
+def check_rotor_totals(pathname, T, Q, Ts, Pax):
+    """Raise AnalysisError where T, Q, T* or P_axial is exactly zero (the quotients are undefined)."""
+    for name, value in (("thrust", T), ("torque", Q), ("thrust_star", Ts), ("axial_momentum_power", Pax)):
+        if np.any(np.real(value) == 0):
+            raise om.AnalysisError(
+                f"{pathname}: '{name}' is zero at flight condition(s) "
+                f"{np.flatnonzero(np.real(value) == 0).tolist()}: the efficiencies and the figure"
+                " of merit are undefined there")

@@ -64,7 +64,7 @@ class PhiComp(om.ImplicitComponent):
         self.num_residual_evaluations = 0
         self._station_residual = StationResidual(
             self.options["polar"], self.options["num_blades"], self.options["tip_loss"],
-            self.options["hub_loss"])
+            self.options["hub_loss"], self.options["compiled"])
 
     def setup_partials(self):
         shape = self._shape

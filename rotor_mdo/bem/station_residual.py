@@ -67,6 +67,9 @@ def declare_residual_options(options):
                     desc="absolute tolerance on phi of the bracketed search (rad)")
     options.declare("max_iterations", types=int, default=100, lower=1,
                     desc="iteration cap of the bracketed search")
+    options.declare("compiled", types=bool, default=True,
+                    desc="use the numba-compiled station kernels (rotor_mdo.bem.compiled_stations) "
+                         "where they apply: real inputs and an RMTS polar with uniform knots")
 
 
 class StationResidual:
@@ -80,14 +83,25 @@ class StationResidual:
         Number of blades B (enters the loss factor).
     tip_loss, hub_loss : bool
         Prandtl loss factors to apply.
+    compiled : bool
+        Solve with the compiled per-station kernel (:mod:`~rotor_mdo.bem.compiled_stations`) where it
+        can evaluate the polar and the inputs are real; the vectorised numpy search otherwise (and
+        always with False). Both take the same steps; the kernel avoids numpy's per-call cost.
     """
 
-    def __init__(self, polar, num_blades, tip_loss, hub_loss):
+    def __init__(self, polar, num_blades, tip_loss, hub_loss, compiled=True):
         self.polar = polar
         self.num_blades = num_blades
         self.tip_loss = tip_loss
         self.hub_loss = hub_loss
         self.uses_loss = tip_loss or hub_loss
+        # The polar's tables for the compiled kernels, None where the numpy code is used.
+        self.compiled_tables = None
+        if compiled:
+            # Imported here: numba's import and compilation are paid only where the kernel is used.
+            from rotor_mdo.bem.compiled_stations import CompiledPolarTables
+
+            self.compiled_tables = CompiledPolarTables.for_polar(polar)
 
     def loss(self, phi, radius, radii):
         """Prandtl loss factor and partials, or None when no loss is applied."""
@@ -112,8 +126,13 @@ class StationResidual:
                                       stations.sigma, stations.Vx, stations.Vt, F,
                                       0.0 if loss is None else loss.d_phi)
 
-    def solve(self, stations, radii, tolerance, max_iterations, pathname, complex_step=False):
+    def solve(self, stations, radii, tolerance, max_iterations, pathname, complex_step=False,
+              station_array=None):
         """phi at every station by the bracketed search of :func:`solve_inflow_angle`.
+
+        With :attr:`compiled_tables` and real inputs, the compiled kernel takes the same steps;
+        ``station_array`` is its input (:func:`~rotor_mdo.bem.compiled_stations.station_array`)
+        where the caller has made it already.
 
         Returns
         -------
@@ -132,6 +151,9 @@ class StationResidual:
         # The bracketed search runs on real values (complex step is handled below).
         real_stations = Stations(*(np.real(x) for x in stations))
         real_radii = None if radii is None else tuple(np.real(x) for x in radii)
+        if self.compiled_tables is not None and not complex_step:
+            return self._solve_compiled(real_stations, real_radii, tolerance, max_iterations, pathname,
+                                        station_array)
         flat = [np.ravel(x) for x in real_stations]
 
         def residual_fun(phi, index):
@@ -157,6 +179,31 @@ class StationResidual:
                 residual, slope = self.residual_and_slope(phi, stations, radii)
                 phi = phi - residual / slope
         return phi, solution.num_evaluations
+
+    def _solve_compiled(self, stations, radii, tolerance, max_iterations, pathname, array=None):
+        """:meth:`solve` by the compiled kernel; ``num_evaluations`` is the most any station took."""
+        from rotor_mdo.bem.compiled_stations import (
+            NO_BRACKET,
+            NOT_CONVERGED,
+            solve_stations,
+            station_array,
+        )
+
+        if array is None:
+            array = station_array(stations, None, None)
+        phi, status, evaluations = solve_stations(array, stations.Vx.shape, radii,
+                                                  self.compiled_tables, self.num_blades,
+                                                  self.tip_loss, self.hub_loss, tolerance,
+                                                  max_iterations)
+        if np.any(status == NO_BRACKET):
+            raise om.AnalysisError(station_report(
+                pathname, "no bracket of the inflow-angle residual holds a sign change",
+                status == NO_BRACKET, stations))
+        if np.any(status == NOT_CONVERGED):
+            raise om.AnalysisError(station_report(
+                pathname, f"the bracketed search did not converge in {max_iterations} iterations",
+                status == NOT_CONVERGED, stations))
+        return phi, int(evaluations.max())
 
     def sensitivities(self, phi, stations, radii, pathname):
         """Partials of R at ``phi`` (:class:`ResidualSensitivities`).

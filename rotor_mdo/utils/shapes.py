@@ -23,6 +23,16 @@ def along_axis(values, axis, ndim):
     return values[tuple(index)]
 
 
+def read_only(values, shape):
+    """``values`` broadcast to ``shape`` as a read-only view; without broadcasting where it has that
+    shape already (as ``np.broadcast_to``, for a fraction of its cost on small arrays)."""
+    if np.shape(values) != shape:
+        return np.broadcast_to(values, shape)
+    view = np.asarray(values).view()
+    view.flags.writeable = False
+    return view
+
+
 def diagonal_pattern(shape):
     """rows = cols = arange(size): the pattern of an elementwise dependence."""
     index = np.arange(int(np.prod(shape)))

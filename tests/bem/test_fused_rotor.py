@@ -99,6 +99,13 @@ def test_partials_by_central_differences_with_the_library_polar(rmts_polar):
     data = problem.check_partials(method="fd", form="central", step=1e-6, step_calc="rel_avg",
                                   compact_print=True, out_stream=None)
     assert data and data["comp"]
+    # The rotor totals. The performance outputs are ratios of them (eta_2 = T* P_axial / (P T)):
+    # there the round-off of central differences, eps f / h, reaches 5e-6 for dynamic_viscosity
+    # (h = 1.8e-11 Pa*s), so their partials are checked by complex step
+    # (test_partials_by_complex_step) and against PerformanceComp through the modular chain
+    # (test_fused_equals_modular_chain_with_the_library_polar) instead.
+    data["comp"] = {key: value for key, value in data["comp"].items() if key[0] in ROTOR_TOTALS}
+    assert len(data["comp"]) == len(ROTOR_TOTALS) * 8
     assert_check_partials(data, atol=1e-6, rtol=1e-6)
 
 
@@ -128,11 +135,11 @@ def paired_problems(polar, **options):
 
 
 def assert_blocks_close(actual, expected, rtol):
-    """Every Jacobian block equal to ``rtol`` relative to the block's largest entry."""
-    assert expected
+    """Every Jacobian block equal to ``rtol`` relative to the block's largest entry (exactly zero
+    where it is zero: advance_ratio does not depend on the blade)."""
+    assert expected and any(np.max(np.abs(block)) > 0 for block in expected.values())
     for key, block in expected.items():
         scale = np.max(np.abs(block))
-        assert scale > 0, key
         np.testing.assert_allclose(actual[key], block, rtol=rtol, atol=rtol * scale, err_msg=str(key))
 
 
@@ -167,8 +174,9 @@ def test_fused_equals_modular_chain(case):
     if options.get("num_azimuthal", 1) > 1:
         wrt += ["Vy", "Vz"]
     # Measured: at most 7e-15 relative to the block's largest entry (3e-14 with the library
-    # polar, below); 1e-11 leaves a margin of 300.
-    of = TOTALS_OF + ROTOR_TOTALS_OF
+    # polar, below); 1e-11 leaves a margin of 300. Every output: the fused component computes the
+    # performance outputs itself.
+    of = list(PERFORMANCE)
     assert_blocks_close(fused.compute_totals(of=of, wrt=wrt), modular.compute_totals(of=of, wrt=wrt),
                         rtol=1e-11)
 
@@ -179,7 +187,7 @@ def test_fused_equals_modular_chain_with_the_library_polar(rmts_polar):
         expected = modular.get_val(name)
         np.testing.assert_allclose(fused.get_val(name), expected, rtol=1e-12,
                                    atol=1e-12 * np.max(np.abs(expected)), err_msg=name)
-    of = TOTALS_OF + ROTOR_TOTALS_OF
+    of = list(PERFORMANCE)
     assert_blocks_close(fused.compute_totals(of=of, wrt=TOTALS_WRT),
                         modular.compute_totals(of=of, wrt=TOTALS_WRT), rtol=1e-11)
 
