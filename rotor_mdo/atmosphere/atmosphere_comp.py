@@ -24,6 +24,13 @@ TROPOSPHERE_LOWEST = -5000.0  # m
 TROPOSPHERE_TOP = 11000.0  # m
 
 
+def declare_atmosphere_option(options, default):
+    """The ``atmosphere`` option of a group or component that needs air properties."""
+    options.declare("atmosphere", default=default, values=("isa", "given"),
+                    desc="'isa': air properties from altitude; 'given': density and "
+                         "dynamic_viscosity are inputs")
+
+
 class AtmosphereComp(om.ExplicitComponent):
     """Air properties of the International Standard Atmosphere troposphere at each flight condition.
 

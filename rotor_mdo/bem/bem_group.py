@@ -5,7 +5,7 @@ import openmdao.api as om
 
 from rotor_mdo.airfoil.polar import Polar
 from rotor_mdo.airfoil.polar_comp import PolarComp
-from rotor_mdo.atmosphere.atmosphere_comp import AtmosphereComp
+from rotor_mdo.atmosphere.atmosphere_comp import AtmosphereComp, declare_atmosphere_option
 from rotor_mdo.bem.angle_of_attack_comp import AngleOfAttackComp
 from rotor_mdo.bem.fused_rotor_comp import FusedRotorComp
 from rotor_mdo.bem.loads_comp import LoadsComp
@@ -61,9 +61,7 @@ class BEMGroup(om.Group):
                              desc="a Polar, or the name of a library airfoil for load_polar")
         self.options.declare("tip_loss", types=bool, default=False, desc="apply Prandtl tip loss")
         self.options.declare("hub_loss", types=bool, default=False, desc="apply Prandtl hub loss")
-        self.options.declare("atmosphere", default="isa", values=("isa", "given"),
-                             desc="'isa': air properties from altitude; 'given': density and "
-                                  "dynamic_viscosity are inputs")
+        declare_atmosphere_option(self.options, "isa")
         self.options.declare("num_control_points", types=(int, type(None)), default=None,
                              desc="B-spline control points for chord and twist; None: one input "
                                   "per station")

@@ -5,7 +5,7 @@ from typing import NamedTuple
 import numpy as np
 import openmdao.api as om
 
-from rotor_mdo.atmosphere.atmosphere_comp import isa_troposphere
+from rotor_mdo.atmosphere.atmosphere_comp import declare_atmosphere_option, isa_troposphere
 from rotor_mdo.bem.compiled_stations import (
     DERIVATIVE_INPUTS,
     station_array,
@@ -106,9 +106,7 @@ class FusedRotorComp(om.ExplicitComponent):
 
     def initialize(self):
         declare_residual_options(self.options)
-        self.options.declare("atmosphere", default="given", values=("isa", "given"),
-                             desc="'isa': air properties from altitude; 'given': density and "
-                                  "dynamic_viscosity are inputs")
+        declare_atmosphere_option(self.options, "given")
 
     def setup(self):
         opt = self.options

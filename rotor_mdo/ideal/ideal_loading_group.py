@@ -4,7 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from rotor_mdo.airfoil.polar import Polar
-from rotor_mdo.atmosphere.atmosphere_comp import AtmosphereComp
+from rotor_mdo.atmosphere.atmosphere_comp import AtmosphereComp, declare_atmosphere_option
 from rotor_mdo.bem.bem_group import resolve_polar
 from rotor_mdo.bem.performance_comp import PerformanceComp
 from rotor_mdo.bem.rotor_integration_comp import RotorIntegrationComp
@@ -70,9 +70,7 @@ class IdealLoadingGroup(om.Group):
         self.options.declare("alpha_star", types=(float, type(None)), default=None,
                              desc="user-given operating angle of attack (rad); None: best Cl/Cd "
                                   "at the reference Reynolds number")
-        self.options.declare("atmosphere", default="isa", values=("isa", "given"),
-                             desc="'isa': air properties from altitude; 'given': density and "
-                                  "dynamic_viscosity are inputs")
+        declare_atmosphere_option(self.options, "isa")
         self.options.declare("tolerance", types=float, default=1e-12, lower=0.0,
                              desc="absolute tolerance on phi_ref of the bracketed search (rad)")
 
