@@ -322,6 +322,17 @@ class RmtsPolar(Polar):
         wrapped = alpha - TWO_PI * np.ceil((alpha - np.pi) / TWO_PI)  # wrap_angle, for real input
         return wrapped, log_re, Re, inside
 
+    def cell_tables(self):
+        """The spline as plain arrays for compiled evaluators, or None where a knot vector is not
+        uniform: (coefficients, alpha cell corners, alpha spacing, log10 Re cell corners, log10 Re
+        spacing, log10 Re limits of the data), the coefficients of shape (cells, powers of log10 Re,
+        powers of alpha, 2) for Cl and ln Cd as :class:`CellPolynomials` stores them."""
+        cells = self._cells
+        if None in cells._uniform_spacing:
+            return None
+        return (cells._coefficients, cells._corners[0], cells._uniform_spacing[0], cells._corners[1],
+                cells._uniform_spacing[1], np.array(self._log_re_limits, dtype=float))
+
     def warn_outside_re_range(self, outside, stacklevel=2):
         """The RuntimeWarning (once per polar) that Reynolds numbers ``outside`` (non-empty) lie
         beyond :attr:`re_range`, where the polar is that of the nearest end of the range."""

@@ -48,28 +48,20 @@ NUM_INTEGRANDS = 5  # dT/dr, dQ/dr, dT*/dr, dE/dr and u_x dT/dr
 
 
 class CompiledPolarTables:
-    """The cell polynomials of an RMTS polar as plain arrays for the compiled kernels.
+    """An RMTS polar's spline as the plain arrays the compiled kernels evaluate
+    (:meth:`~rotor_mdo.airfoil.rmts_polar.RmtsPolar.cell_tables`)."""
 
-    ``arrays`` holds the coefficients, shape (cells, powers of log10 Re, powers of alpha, 2) for Cl
-    and ln Cd as in :class:`~rotor_mdo.airfoil.rmts_polar.CellPolynomials`, the cell corners and
-    spacings of alpha and log10 Re, and the log10 Re limits of the data.
-    """
-
-    def __init__(self, polar):
-        cells = polar._cells
+    def __init__(self, polar, arrays):
         self.polar = polar
-        self.arrays = (cells._coefficients, cells._corners[0], cells._uniform_spacing[0],
-                       cells._corners[1], cells._uniform_spacing[1],
-                       np.array(polar._log_re_limits, dtype=float))
+        self.arrays = arrays
 
     @staticmethod
     def for_polar(polar):
         """The tables of ``polar``, or None where the kernels cannot evaluate it (numpy is used)."""
         from rotor_mdo.airfoil.rmts_polar import RmtsPolar
 
-        if type(polar) is not RmtsPolar or None in polar._cells._uniform_spacing:
-            return None
-        return CompiledPolarTables(polar)
+        arrays = polar.cell_tables() if type(polar) is RmtsPolar else None
+        return None if arrays is None else CompiledPolarTables(polar, arrays)
 
     def note_reynolds_numbers(self, Re):
         """The polar's once-per-polar warning where Re lies outside its data range."""
