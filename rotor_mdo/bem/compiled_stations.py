@@ -178,7 +178,18 @@ def _residual(phi, i, stations, radii, loss_options, tables):
 
 @njit(cache=True)
 def _sign(x):
-    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+    """np.sign for one value: NaN for NaN."""
+    if x > 0:
+        return 1.0
+    if x < 0:
+        return -1.0
+    return 0.0 if x == 0 else math.nan
+
+
+@njit(cache=True)
+def _holds_sign_change(f_a, f_b):
+    """The vectorised search's test, sign(f_a) sign(f_b) <= 0: False where either is NaN."""
+    return _sign(f_a) * _sign(f_b) <= 0
 
 
 @njit(cache=True)
@@ -213,17 +224,17 @@ def _solve_station(i, stations, radii, loss_options, tables, xtol, max_iter):
     f_b, df_b = _residual(ends[1], i, stations, radii, loss_options, tables)
     evaluations = 2
     lo, hi, f_lo, f_hi, df_lo, df_hi = ends[0], ends[1], f_a, f_b, df_a, df_b
-    if _sign(f_a) * _sign(f_b) > 0:
+    if not _holds_sign_change(f_a, f_b):
         # Fallbacks in Ning's order: [-pi/4, -eps], then [pi/2, pi - eps] (pi/2 known already).
         f_c, df_c = _residual(ends[2], i, stations, radii, loss_options, tables)
         f_d, df_d = _residual(ends[3], i, stations, radii, loss_options, tables)
         evaluations += 2
         lo, hi, f_lo, f_hi, df_lo, df_hi = ends[2], ends[3], f_c, f_d, df_c, df_d
-        if _sign(f_c) * _sign(f_d) > 0:
+        if not _holds_sign_change(f_c, f_d):
             f_e, df_e = _residual(ends[4], i, stations, radii, loss_options, tables)
             evaluations += 1
             lo, hi, f_lo, f_hi, df_lo, df_hi = ends[1], ends[4], f_b, f_e, df_b, df_e
-            if _sign(f_b) * _sign(f_e) > 0:
+            if not _holds_sign_change(f_b, f_e):
                 return math.nan, NO_BRACKET, evaluations
 
     # find_bracketed_newton_root for one element.

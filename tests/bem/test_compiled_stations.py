@@ -193,3 +193,17 @@ def test_bem_group_gives_the_same_rotor_without_the_kernels(naca_4412, fused):
         scale = np.max(np.abs(expected))
         np.testing.assert_allclose(totals[0][key], expected, rtol=1e-12, atol=1e-12 * scale,
                                    err_msg=str(key))
+
+
+def test_a_station_with_nan_inputs_has_no_bracket_and_leaves_the_others_alone(naca_4412):
+    # As in the vectorised search, where sign(NaN) makes every bracket test fail.
+    stations = Stations(*(np.array([a, b, c]) for a, b, c in (
+        (0.1, 0.1, 0.1), (0.3, 0.3, 0.3), (0.5, 0.5, 0.5), (10.0, np.nan, 10.0), (60.0, 60.0, 60.0),
+        (2e5, 2e5, np.nan))))
+    phi, status, _ = solve_stations(station_array(stations, None, None), (3,), None,
+                                    CompiledPolarTables.for_polar(naca_4412), 2, False, False, XTOL, 100)
+    assert list(status) == [CONVERGED, NO_BRACKET, NO_BRACKET]
+    single = Stations(*(x[:1] for x in stations))
+    alone, _, _ = solve_stations(station_array(single, None, None), (1,), None,
+                                 CompiledPolarTables.for_polar(naca_4412), 2, False, False, XTOL, 100)
+    assert phi[0] == alone[0] and 0 < phi[0] < 0.5 * np.pi
