@@ -86,26 +86,21 @@ def test_partials_by_complex_step(num_azimuthal, tip_loss, hub_loss):
 
 def test_partials_by_central_differences_with_the_library_polar(rmts_polar):
     comp = FusedRotorComp(num_nodes=3, num_radial=7, num_blades=3, polar=rmts_polar, tip_loss=True)
-    # Central differences, relative step 1e-6 (rel_avg): measured worst element error 2.5e-8
-    # relative, 1e-8 of the block's largest entry (worst for dynamic_viscosity, whose partials are
-    # ~1e7 because mu ~ 1e-5 Pa*s). mu needs a relative step, so check_component_partials (an
-    # absolute step) is not used here.
+    # Central differences, relative step 1e-5 (rel_avg), every output: measured worst error 4e-9 of
+    # the block's largest entry (eta_2 wrt density). mu needs a relative step, so
+    # check_component_partials (an absolute step) is not used here. At the step 1e-6 the round-off of
+    # the differences, eps f / h, reaches 2e-6 in the ratios (eta_2 wrt dynamic_viscosity, where
+    # h = 1.8e-11 Pa*s); at 3e-5 the truncation error does.
     problem = om.Problem(reports=False)
     problem.model.add_subsystem("comp", comp, promotes=["*"])
     problem.setup()
     for name, value in fused_inputs(4, 7, 1).items():
         problem.set_val(name, value)
     problem.run_model()
-    data = problem.check_partials(method="fd", form="central", step=1e-6, step_calc="rel_avg",
+    data = problem.check_partials(method="fd", form="central", step=1e-5, step_calc="rel_avg",
                                   compact_print=True, out_stream=None)
     assert data and data["comp"]
-    # The rotor totals. The performance outputs are ratios of them (eta_2 = T* P_axial / (P T)):
-    # there the round-off of central differences, eps f / h, reaches 5e-6 for dynamic_viscosity
-    # (h = 1.8e-11 Pa*s), so their partials are checked by complex step
-    # (test_partials_by_complex_step) and against PerformanceComp through the modular chain
-    # (test_fused_equals_modular_chain_with_the_library_polar) instead.
-    data["comp"] = {key: value for key, value in data["comp"].items() if key[0] in ROTOR_TOTALS}
-    assert len(data["comp"]) == len(ROTOR_TOTALS) * 8
+    assert {key[0] for key in data["comp"]} == set(PERFORMANCE)
     assert_check_partials(data, atol=1e-6, rtol=1e-6)
 
 
