@@ -11,6 +11,13 @@ import numpy as np
 import openmdao.api as om
 
 from rotor_mdo.airfoil.polar import Polar
+from rotor_mdo.bem.compiled_stations import (
+    NO_BRACKET,
+    NOT_CONVERGED,
+    CompiledPolarTables,
+    solve_stations,
+    station_array,
+)
 from rotor_mdo.bem.phi_solver import solve_inflow_angle
 from rotor_mdo.bem.residual import (
     bem_residual,
@@ -96,12 +103,7 @@ class StationResidual:
         self.hub_loss = hub_loss
         self.uses_loss = tip_loss or hub_loss
         # The polar's tables for the compiled kernels, None where the numpy code is used.
-        self.compiled_tables = None
-        if compiled:
-            # Imported here: numba's import and compilation are paid only where the kernel is used.
-            from rotor_mdo.bem.compiled_stations import CompiledPolarTables
-
-            self.compiled_tables = CompiledPolarTables.for_polar(polar)
+        self.compiled_tables = CompiledPolarTables.for_polar(polar) if compiled else None
 
     def loss(self, phi, radius, radii):
         """Prandtl loss factor and partials, or None when no loss is applied."""
@@ -163,14 +165,8 @@ class StationResidual:
 
         solution = solve_inflow_angle(residual_fun, shape, xtol=tolerance, max_iter=max_iterations,
                                       with_derivative=True)
-        if np.any(solution.no_bracket):
-            raise om.AnalysisError(station_report(
-                pathname, "no bracket of the inflow-angle residual holds a sign change",
-                solution.no_bracket, real_stations))
-        if not np.all(solution.converged):
-            raise om.AnalysisError(station_report(
-                pathname, f"the bracketed search did not converge in {max_iterations} iterations",
-                ~solution.converged, real_stations))
+        raise_failed_stations(pathname, solution.no_bracket, ~solution.converged, max_iterations,
+                              real_stations)
         phi = solution.phi
         if complex_step:
             # The bracketed search works on real parts; Newton steps on the complex residual then
@@ -182,27 +178,14 @@ class StationResidual:
 
     def _solve_compiled(self, stations, radii, tolerance, max_iterations, pathname, array=None):
         """:meth:`solve` by the compiled kernel; ``num_evaluations`` is the most any station took."""
-        from rotor_mdo.bem.compiled_stations import (
-            NO_BRACKET,
-            NOT_CONVERGED,
-            solve_stations,
-            station_array,
-        )
-
         if array is None:
             array = station_array(stations, None, None)
         phi, status, evaluations = solve_stations(array, stations.Vx.shape, radii,
                                                   self.compiled_tables, self.num_blades,
                                                   self.tip_loss, self.hub_loss, tolerance,
                                                   max_iterations)
-        if np.any(status == NO_BRACKET):
-            raise om.AnalysisError(station_report(
-                pathname, "no bracket of the inflow-angle residual holds a sign change",
-                status == NO_BRACKET, stations))
-        if np.any(status == NOT_CONVERGED):
-            raise om.AnalysisError(station_report(
-                pathname, f"the bracketed search did not converge in {max_iterations} iterations",
-                status == NOT_CONVERGED, stations))
+        raise_failed_stations(pathname, status == NO_BRACKET, status == NOT_CONVERGED, max_iterations,
+                              stations)
         return phi, int(evaluations.max())
 
     def sensitivities(self, phi, stations, radii, pathname):
@@ -234,6 +217,18 @@ class StationResidual:
             Vt=d.Vt, Re=d.Cl * polar.dcl_dre + d.Cd * polar.dcd_dre,
             rotor_radius=through_F["rotor_radius"], hub_radius=through_F["hub_radius"],
             polar=polar, loss=loss)
+
+
+def raise_failed_stations(pathname, no_bracket, not_converged, max_iterations, stations):
+    """AnalysisError naming the stations without a bracket (first) or without convergence."""
+    if np.any(no_bracket):
+        raise om.AnalysisError(station_report(
+            pathname, "no bracket of the inflow-angle residual holds a sign change", no_bracket,
+            stations))
+    if np.any(not_converged):
+        raise om.AnalysisError(station_report(
+            pathname, f"the bracketed search did not converge in {max_iterations} iterations",
+            not_converged, stations))
 
 
 def station_report(pathname, problem, failed, stations):
