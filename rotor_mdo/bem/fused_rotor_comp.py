@@ -17,6 +17,7 @@ from rotor_mdo.bem.performance_comp import check_rotor_totals, performance_metri
 from rotor_mdo.bem.rotor_integration_comp import INTEGRALS
 from rotor_mdo.bem.station_residual import StationResidual, Stations, declare_residual_options
 from rotor_mdo.geometry.input_checks import require_at_least, require_finite, require_positive
+from rotor_mdo.inflow.inflow_comp import add_in_plane_inputs, azimuth_sines_cosines, in_plane_velocity
 from rotor_mdo.utils.shapes import along_axis, read_only, station_shape
 
 ROTOR_TOTALS = (*INTEGRALS, "axial_momentum_power")
@@ -115,8 +116,7 @@ class FusedRotorComp(om.ExplicitComponent):
             raise ValueError(f"{self.msginfo}: num_radial must be at least 2, got {nr}")
         self._shape = station_shape(nn, nr, na)
         self._span_fraction = (np.arange(nr) + 0.5) / nr
-        psi = 2.0 * np.pi * np.arange(na) / na
-        self._sin_psi, self._cos_psi = np.sin(psi), np.cos(psi)
+        self._sin_psi, self._cos_psi = azimuth_sines_cosines(na)
         self._station_residual = StationResidual(opt["polar"], opt["num_blades"], opt["tip_loss"],
                                                  opt["hub_loss"], opt["compiled"])
         self._isa = opt["atmosphere"] == "isa"
@@ -132,10 +132,7 @@ class FusedRotorComp(om.ExplicitComponent):
         self.add_input("rpm", val=100.0, shape=(nn,), units="rad/s", desc="rotor speed Omega")
         self.add_input("Vx", val=0.0, shape=(nn,), units="m/s", desc="axial free-stream velocity")
         if na > 1:
-            self.add_input("Vy", val=0.0, shape=(nn,), units="m/s",
-                           desc="in-plane free-stream component along y, eq. (62)")
-            self.add_input("Vz", val=0.0, shape=(nn,), units="m/s",
-                           desc="in-plane free-stream component along z, eq. (62)")
+            add_in_plane_inputs(self, nn)
         if self._isa:
             self.add_input("altitude", val=0.0, shape=(nn,), units="m",
                            desc="geometric altitude above mean sea level")
@@ -250,7 +247,7 @@ class FusedRotorComp(om.ExplicitComponent):
         sigma = self.options["num_blades"] * inputs["chord"] / (2.0 * np.pi * radius)
         Vt = self._expand(inputs["rpm"], 0) * self._expand(radius, 1)
         if len(shape) == 3:
-            in_plane = (inputs["Vy"][:, None] * self._sin_psi - inputs["Vz"][:, None] * self._cos_psi)
+            in_plane = in_plane_velocity(inputs["Vy"], inputs["Vz"], self._sin_psi, self._cos_psi)
             Vt = Vt + in_plane[:, None, :]
         Vt = read_only(Vt, shape)
         Vx = read_only(self._expand(inputs["Vx"], 0), shape)

@@ -9,6 +9,25 @@ from rotor_mdo.utils.shapes import along_axis, broadcast_pattern, declare_statio
 RPM_TO_RAD_PER_S = 2.0 * np.pi / 60.0  # unit conversion: one revolution is 2 pi rad
 
 
+def add_in_plane_inputs(component, num_nodes):
+    """The in-plane free-stream inputs Vy, Vz (num_nodes,) of eq. (62), in m/s."""
+    component.add_input("Vy", val=0.0, shape=(num_nodes,), units="m/s",
+                        desc="in-plane free-stream component along y, eq. (62)")
+    component.add_input("Vz", val=0.0, shape=(num_nodes,), units="m/s",
+                        desc="in-plane free-stream component along z, eq. (62)")
+
+
+def azimuth_sines_cosines(num_azimuthal):
+    """sin psi and cos psi at the azimuthal stations psi_k = 2 pi k / num_azimuthal."""
+    psi = 2.0 * np.pi * np.arange(num_azimuthal) / num_azimuthal
+    return np.sin(psi), np.cos(psi)
+
+
+def in_plane_velocity(Vy, Vz, sin_psi, cos_psi):
+    """v_y sin psi - v_z cos psi of eq. (62), shape (num_nodes, num_azimuthal), in m/s."""
+    return Vy[:, None] * sin_psi[None, :] - Vz[:, None] * cos_psi[None, :]
+
+
 class InflowComp(om.ExplicitComponent):
     """Axial and tangential velocity seen by each blade station, and its Reynolds number.
 
@@ -50,10 +69,7 @@ class InflowComp(om.ExplicitComponent):
         shape = station_shape(nn, nr, na)
         self.add_input("Vx", val=0.0, shape=(nn,), units="m/s", desc="axial free-stream velocity")
         if na > 1:
-            self.add_input("Vy", val=0.0, shape=(nn,), units="m/s",
-                           desc="in-plane free-stream component along y, eq. (62)")
-            self.add_input("Vz", val=0.0, shape=(nn,), units="m/s",
-                           desc="in-plane free-stream component along z, eq. (62)")
+            add_in_plane_inputs(self, nn)
         self.add_input("rpm", val=1000.0, shape=(nn,), units="rpm", desc="rotor speed")
         self.add_input("radius", val=0.5, shape=(nr,), units="m", desc="station radius")
         self.add_input("chord", val=0.1, shape=(nr,), units="m", desc="chord at the stations")
@@ -66,9 +82,7 @@ class InflowComp(om.ExplicitComponent):
                         desc="tangential inflow velocity at each station, without induction (62)")
         self.add_output("Re", val=1.0e6, shape=shape, units="unitless",
                         desc="chord Reynolds number from W0 = sqrt(Vx^2 + Vt^2)")
-        psi = 2.0 * np.pi * np.arange(na) / na
-        self._sin_psi = np.sin(psi)
-        self._cos_psi = np.cos(psi)
+        self._sin_psi, self._cos_psi = azimuth_sines_cosines(na)
         self._shape = shape
 
     def setup_partials(self):
@@ -101,8 +115,7 @@ class InflowComp(om.ExplicitComponent):
             Vt = omega[:, None] * inputs["radius"][None, :]
             Vx = np.broadcast_to(inputs["Vx"][:, None], self._shape)
         else:
-            in_plane = (inputs["Vy"][:, None] * self._sin_psi[None, :]
-                        - inputs["Vz"][:, None] * self._cos_psi[None, :])
+            in_plane = in_plane_velocity(inputs["Vy"], inputs["Vz"], self._sin_psi, self._cos_psi)
             Vt = omega[:, None, None] * inputs["radius"][None, :, None] + in_plane[:, None, :]
             Vx = np.broadcast_to(inputs["Vx"][:, None, None], self._shape)
         return Vx, Vt
