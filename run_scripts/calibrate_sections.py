@@ -28,9 +28,16 @@ signed mean errors at the frozen constants and the objective with trial lift cha
 section's Cl (a factor on Cl and a shift of the zero-lift angle, each jointly with a few drag
 factors). These trials are a check of this script only, not part of the model.
 
+Three diagnoses of the remaining thrust error, none a model setting: ``--rotational-augmentation``
+prints the errors with three published corrections of the 2-D lift for the rotating blade
+(:class:`TrialRotationalAugmentation`) and the drag factor the search would choose with each;
+``--blade-angle`` the change of each propeller's PE0 blade angle that would zero its signed thrust
+error; ``--repeatability`` the measured differences between repeat sweeps at the same rpm.
+
 Usage: ``python run_scripts/calibrate_sections.py [--data validation_data] [--ncrit 5 9] [--grid]
-[--breakdown] [--second-constant] [--propellers NAME ...]``; ``--propellers`` runs the same search on
-a subset of the nine, a check and not the calibration.
+[--breakdown] [--second-constant] [--rotational-augmentation] [--blade-angle] [--repeatability]
+[--propellers NAME ...]``; ``--propellers`` runs the same search on a subset of the nine, a check and
+not the calibration.
 """
 
 import argparse
@@ -45,6 +52,7 @@ import numpy as np
 from rotor_mdo.airfoil.spanwise_polar import SpanwisePolar
 from rotor_mdo.studies import uiuc_validation
 from rotor_mdo.validation.apc_pe0 import SECTION_DRAG_FACTOR, SECTION_NCRIT
+from rotor_mdo.validation.uiuc_geometry import read_uiuc_geometry
 
 SCRIPT_DIR = Path(__file__).resolve().parent
 DEFAULT_DATA = SCRIPT_DIR.parent / "validation_data"
@@ -85,6 +93,19 @@ LIFT_TRIALS = (
 )
 
 
+# Rotational-augmentation trials (--rotational-augmentation): published corrections of the 2-D lift
+# for the rotating blade, f = a (c/r)^h cos^n(blade angle) (Omega r / W)^m with their authors'
+# (a, h, n, m): Snel, Houwink & Bosschers, ECN-C--93-052 (1994); Chaviaropoulos & Hansen, J. Fluids
+# Eng. 122 (2000) 330-336; Lindenburg, ECN-RX--04-131 (2004).
+AUGMENTATION_TRIALS = {
+    "Snel et al. 1994": (3.0, 2.0, 0.0, 0.0),
+    "Chaviaropoulos & Hansen 2000": (2.2, 1.0, 4.0, 0.0),
+    "Lindenburg 2004": (3.1, 2.0, 0.0, 2.0),
+}
+ZERO_LIFT_RE = 1.0e5  # the middle of the development blades' Re (3e4-3e5)
+ZERO_LIFT_SEARCH_DEG = (-12.0, 6.0)  # where the sections' Cl rises through zero
+
+
 class TrialLiftSections(SpanwisePolar):
     """The PE0 sections with Cl(alpha) replaced by ``lift_factor`` Cl(alpha - ``alpha_shift``) (rad),
     with the partials that follow; for the ``--second-constant`` trials only."""
@@ -108,6 +129,69 @@ class TrialLiftSections(SpanwisePolar):
             dcl_dre=factor * result.dcl_dre,
             dcl_dt=factor * result.dcl_dt,
         )
+
+
+class TrialRotationalAugmentation(SpanwisePolar):
+    """The PE0 sections with the lift a rotating blade gains over the 2-D section, for the
+    ``--rotational-augmentation`` trials only (not part of the model).
+
+    At every station Cl = Cl_2D + f (Cl_inv - Cl_2D), with f = min(a (c/r)^h cos^n(theta)
+    cos^m(phi), 1) (theta the blade angle, phi = theta - alpha the inflow angle, so cos phi is
+    Omega r / W) and Cl_inv = pi sin 2(alpha - alpha_0): the potential-flow lift 2 pi (alpha -
+    alpha_0) of the published corrections to first order, kept bounded so that the correction
+    vanishes at 90 deg, where the 2-D section holds. alpha_0 is the section's zero-lift angle at
+    ``ZERO_LIFT_RE``. Drag is left as the 2-D section's, as in the corrections tried. Partials
+    follow (alpha_0 held fixed in thickness and Re).
+    """
+
+    @classmethod
+    def wrap(cls, polar, apc, r_over_radius, coefficients):
+        a, h, n, m = coefficients
+        trial = cls.__new__(cls)
+        trial.__dict__.update(polar.__dict__)
+        stations = np.asarray(r_over_radius, dtype=float)
+        chord = np.interp(stations, apc.station_radius / apc.radius, apc.chord / apc.radius)
+        trial.station_twist = np.interp(stations, apc.station_radius / apc.radius, apc.twist)
+        trial.station_factor = a * (chord / stations) ** h * np.cos(trial.station_twist) ** n
+        trial.inflow_power = m
+        trial.zero_lift_angle = zero_lift_angles(polar, stations.size)
+        return trial
+
+    def evaluate(self, alpha, Re):
+        result = super().evaluate(alpha, Re)
+        alpha = np.broadcast_to(np.asarray(alpha, dtype=float), result.cl.shape)
+        radial = self._radial_stations(alpha.shape) if self._radial_index is None else self._radial_index
+
+        def at_stations(values):
+            return values[radial].reshape(alpha.shape)
+
+        inflow = np.cos(at_stations(self.station_twist) - alpha)
+        inflow_slope = np.sin(at_stations(self.station_twist) - alpha)  # d cos(theta - alpha) / d alpha
+        m = self.inflow_power
+        raw = at_stations(self.station_factor) * inflow**m
+        raw_slope = at_stations(self.station_factor) * m * inflow ** (m - 1) * inflow_slope if m else 0.0
+        capped = raw >= 1.0
+        factor = np.where(capped, 1.0, raw)
+        factor_slope = np.where(capped, 0.0, raw_slope)
+        angle = 2.0 * (alpha - at_stations(self.zero_lift_angle))
+        potential, potential_slope = np.pi * np.sin(angle), 2.0 * np.pi * np.cos(angle)
+        gain = potential - result.cl
+        return result._replace(
+            cl=result.cl + factor * gain,
+            dcl_dalpha=result.dcl_dalpha
+            + factor * (potential_slope - result.dcl_dalpha)
+            + factor_slope * gain,
+            dcl_dre=(1.0 - factor) * result.dcl_dre,
+            dcl_dt=(1.0 - factor) * result.dcl_dt,
+        )
+
+
+def zero_lift_angles(polar, num_radial):
+    """The zero-lift angle (rad) of each station's section at ``ZERO_LIFT_RE``, from Cl on a grid."""
+    grid = np.radians(np.linspace(*ZERO_LIFT_SEARCH_DEG, 181))
+    alpha = np.repeat(grid[:, None], num_radial, axis=1)
+    lift = polar.evaluate(alpha, np.full(alpha.shape, ZERO_LIFT_RE)).cl
+    return np.array([np.interp(0.0, lift[:, station], grid) for station in range(num_radial)])
 
 
 def load_tool():
@@ -243,6 +327,135 @@ def second_constant_report(tool, data):
         )
 
 
+def augmented_summaries(tool, data, coefficients, drag_factor=SECTION_DRAG_FACTOR):
+    """:func:`propeller_summaries` with every section's lift augmented as
+    :class:`TrialRotationalAugmentation` with ``coefficients`` (a, h, n, m)."""
+    build = uiuc_validation.section_polar
+
+    def trial_polar(apc, r_over_radius, *args, **kwargs):
+        polar = build(apc, r_over_radius, *args, **kwargs)
+        return TrialRotationalAugmentation.wrap(polar, apc, r_over_radius, coefficients)
+
+    with mock.patch.object(uiuc_validation, "section_polar", trial_polar):
+        return propeller_summaries(tool, data, drag_factor)
+
+
+def summary_errors(summaries):
+    """{propeller: {metric: mean absolute error}} of the validation tool's summaries."""
+    return {
+        folder: {key: s["overall"][key]["mean_abs"] for key in TARGETS} for folder, s in summaries.items()
+    }
+
+
+def augmentation_report(tool, data):
+    """Print, for each published rotational augmentation, the errors and the signed thrust error by
+    band of J at the frozen drag factor, then the drag factor the calibration would choose with it."""
+    for label, coefficients in AUGMENTATION_TRIALS.items():
+        summaries = augmented_summaries(tool, data, coefficients)
+        print_errors(
+            f"{label} (a, h, n, m = {coefficients}), k = {SECTION_DRAG_FACTOR:.2f}", summary_errors(summaries)
+        )
+        for folder, summary in summaries.items():
+            bands = " ".join(f"{ct[0]:+.4f}" for ct in advance_ratio_breakdown(summary)["CT"])
+            print(f"    {folder:12s} signed dCT by third of J / Jmax: {bands}")
+        best = calibrate_drag_factor(
+            lambda k, coefficients=coefficients: summary_errors(
+                augmented_summaries(tool, data, coefficients, k)
+            )
+        )
+        errors = summary_errors(augmented_summaries(tool, data, coefficients, best))
+        print_errors(f"{label}, k = {best:.2f} (the drag factor calibrated with it)", errors)
+
+
+def blade_angle_change(tool, data, folder, offset_deg=1.0):
+    """The uniform change (deg) of a propeller's PE0 blade angle that would zero its signed mean
+    thrust error, from the errors at -``offset_deg``, 0 and +``offset_deg``; returns (change, signed
+    mean dCT, its slope per deg). A diagnosis, never a model setting."""
+    read = uiuc_validation.read_apc_pe0
+
+    def signed_thrust_error(offset):
+        def turned(path):
+            apc = read(path)
+            return apc._replace(twist=apc.twist + np.radians(offset))
+
+        with mock.patch.object(uiuc_validation, "read_apc_pe0", turned):
+            summary = propeller_summaries(tool, data, SECTION_DRAG_FACTOR, propellers=[folder])[folder]
+        return signed_errors(summary)["CT"][0]
+
+    low, mid, high = (signed_thrust_error(offset) for offset in (-offset_deg, 0.0, offset_deg))
+    slope = (high - low) / (2.0 * offset_deg)
+    return -mid / slope, mid, slope
+
+
+def blade_angle_report(tool, data):
+    """Print per propeller the blade angle at 0.75 R of the PE0 file and of UIUC's digitised geometry
+    and :func:`blade_angle_change`."""
+    print(
+        f"blade angle at 0.75 R (deg) and the PE0 blade-angle change zeroing the mean dCT, "
+        f"k = {SECTION_DRAG_FACTOR}:"
+    )
+    for folder, pe0 in DEVELOPMENT:
+        apc = uiuc_validation.read_apc_pe0(data / "apc_pe0" / pe0)
+        pe0_angle = np.degrees(np.interp(0.75, apc.station_radius / apc.radius, apc.twist))
+        measured = sorted((data / "uiuc" / folder).glob("*_geom.txt"))
+        uiuc = read_uiuc_geometry(measured[0]) if measured else None
+        uiuc_angle = np.degrees(np.interp(0.75, uiuc.r_over_radius, uiuc.beta)) if uiuc else float("nan")
+        change, signed, slope = blade_angle_change(tool, data, folder)
+        print(
+            f"    {folder:12s} PE0 {pe0_angle:6.2f}  UIUC {uiuc_angle:6.2f}  signed dCT {signed:+.4f}, "
+            f"d(dCT)/d(angle) {slope:+.4f} per deg, change to zero it {change:+.2f} deg",
+            flush=True,
+        )
+
+
+def repeat_differences(data, rpm_tolerance=0.03, points=20):
+    """The measured differences between sweeps of a propeller at the same rpm (within
+    ``rpm_tolerance``) over the advance ratios they share, the measurement's own scatter: a list of
+    (propeller, rpm, rpm, J low, J high, mean dCT, mean dCP, mean |dCT|)."""
+    from rotor_mdo.validation.uiuc_performance import read_uiuc_performance
+
+    pairs = []
+    for folder, _ in DEVELOPMENT:
+        runs = [read_uiuc_performance(path) for path in sweeps(data / "uiuc" / folder)]
+        for index, first in enumerate(runs):
+            for second in runs[index + 1 :]:
+                low, high = max(first.J.min(), second.J.min()), min(first.J.max(), second.J.max())
+                if abs(first.rpm - second.rpm) > rpm_tolerance * first.rpm or high <= low:
+                    continue
+                advance = np.linspace(low, high, points)
+                thrust, power = (
+                    np.interp(advance, first.J, getattr(first, key))
+                    - np.interp(advance, second.J, getattr(second, key))
+                    for key in ("CT", "CP")
+                )
+                pairs.append(
+                    (
+                        folder,
+                        first.rpm,
+                        second.rpm,
+                        low,
+                        high,
+                        thrust.mean(),
+                        power.mean(),
+                        np.abs(thrust).mean(),
+                    )
+                )
+    return pairs
+
+
+def repeatability_report(data):
+    """Print :func:`repeat_differences` and their mean and median |dCT|."""
+    print("measured repeat sweeps (rpm within 3 %), over their shared J: mean CT / CP difference")
+    pairs = repeat_differences(data)
+    for folder, first, second, low, high, thrust, power, _ in pairs:
+        print(
+            f"    {folder:12s} {first:6.0f} / {second:6.0f} rpm, J {low:.2f}-{high:.2f}: "
+            f"dCT {thrust:+.4f}, dCP {power:+.4f}"
+        )
+    spread = [pair[-1] for pair in pairs]
+    print(f"    mean |dCT| over the {len(pairs)} pairs {np.mean(spread):.4f}, median {np.median(spread):.4f}")
+
+
 def mean_errors(errors):
     """The mean over the propellers of each metric."""
     return {key: float(np.mean([entry[key] for entry in errors.values()])) for key in TARGETS}
@@ -319,6 +532,21 @@ def main(argv=None):
         help="print the signed errors and the lift trials of a lift constant, then stop",
     )
     parser.add_argument(
+        "--rotational-augmentation",
+        action="store_true",
+        help="print the errors with the published rotational-augmentation trials, then stop",
+    )
+    parser.add_argument(
+        "--blade-angle",
+        action="store_true",
+        help="print the blade-angle change that would zero each propeller's thrust error, then stop",
+    )
+    parser.add_argument(
+        "--repeatability",
+        action="store_true",
+        help="print the measured differences between repeat sweeps, then stop",
+    )
+    parser.add_argument(
         "--breakdown",
         action="store_true",
         help="print the signed CT and CP errors of the frozen model by band of J, then stop",
@@ -330,6 +558,15 @@ def main(argv=None):
         return
     if args.breakdown:
         breakdown_report(tool, args.data, SECTION_DRAG_FACTOR, SECTION_NCRIT)
+        return
+    if args.rotational_augmentation:
+        augmentation_report(tool, args.data)
+        return
+    if args.blade_angle:
+        blade_angle_report(tool, args.data)
+        return
+    if args.repeatability:
+        repeatability_report(args.data)
         return
     cache = {}
 

@@ -14,6 +14,7 @@ constant: the signed thrust error and a trial lift factor; its ``--breakdown`` b
 import importlib.util
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from rotor_mdo.validation.apc_pe0 import SECTION_DRAG_FACTOR, SECTION_NCRIT
@@ -103,3 +104,83 @@ def test_ncrit_9_more_than_doubles_the_objective_on_the_clark_y_propellers(calib
     summaries = calibration.propeller_summaries(tool, data, 0.81, 9.0, CLARK_Y_PROPELLERS)
     for folder, summary in summaries.items():
         assert calibration.signed_errors(summary)["CT"][0] < -0.02, folder
+
+
+def test_a_published_rotational_augmentation_meets_the_power_and_efficiency_targets(calibration):
+    """``calibrate_sections.py --rotational-augmentation``, Chaviaropoulos & Hansen's correction
+    (a trial of the script, not part of the model) at the frozen drag factor: mean |dCP| 0.0039 and
+    near-peak |d eta| 0.0265, within the targets 0.004 and 0.03; mean |dCT| 0.0066, still above 0.005;
+    objective 3.177 against the frozen model's 4.291."""
+    coefficients = calibration.AUGMENTATION_TRIALS["Chaviaropoulos & Hansen 2000"]
+    summaries = calibration.augmented_summaries(
+        calibration.load_tool(), calibration.DEFAULT_DATA, coefficients
+    )
+    errors = calibration.summary_errors(summaries)
+    means = calibration.mean_errors(errors)
+    assert means["CP"] <= 0.0040 and means["eta_near_peak"] <= 0.0266
+    assert 0.005 < means["CT"] <= 0.0067
+    assert calibration.objective(errors) < 3.18
+    # The 4.2x4, the largest thrust error of the frozen model (-0.045 below a third of its largest J),
+    # gains most: -0.0124 there.
+    low_band = calibration.advance_ratio_breakdown(summaries["apcff_4.2x4"])["CT"][0][0]
+    assert -0.0125 < low_band < 0.0
+
+
+@pytest.mark.parametrize("inflow_power", [0.0, 2.0])
+def test_the_augmentation_trial_partials_match_central_differences(calibration, inflow_power):
+    """dCl/dalpha and dCl/dRe of the trial sections against central differences of its own Cl, on
+    the 4.2x4's stations at angles from negative stall to 40 deg (the cap f = 1 included: a = 8)."""
+    from rotor_mdo.validation.apc_pe0 import read_apc_pe0, section_polar
+
+    apc = read_apc_pe0(calibration.DEFAULT_DATA / "apc_pe0" / "42x4-PERF.PE0")
+    stations = np.linspace(0.2, 0.95, 6)
+    trial = calibration.TrialRotationalAugmentation.wrap(
+        section_polar(apc, stations), apc, stations, (8.0, 1.0, 4.0, inflow_power)
+    )
+    assert trial.station_factor.max() > 1.0 > trial.station_factor.min()
+    rng = np.random.default_rng(3)
+    alpha = np.radians(rng.uniform(-15.0, 40.0, (5, stations.size)))
+    reynolds = 10.0 ** rng.uniform(4.5, 5.5, (5, stations.size))
+    result = trial.evaluate(alpha, reynolds)
+    step = 1e-6
+    slope = (trial.evaluate(alpha + step, reynolds).cl - trial.evaluate(alpha - step, reynolds).cl) / (
+        2 * step
+    )
+    re_step = 1e-6 * reynolds
+    re_slope = (
+        trial.evaluate(alpha, reynolds + re_step).cl - trial.evaluate(alpha, reynolds - re_step).cl
+    ) / (2 * re_step)
+    np.testing.assert_allclose(result.dcl_dalpha, slope, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(result.dcl_dre, re_slope, rtol=1e-4, atol=1e-11)
+    # With a = 0 the trial is the 2-D section, value and partials.
+    plain = calibration.TrialRotationalAugmentation.wrap(
+        section_polar(apc, stations), apc, stations, (0.0, 1.0, 4.0, inflow_power)
+    ).evaluate(alpha, reynolds)
+    for name, value in section_polar(apc, stations).evaluate(alpha, reynolds)._asdict().items():
+        np.testing.assert_array_equal(getattr(plain, name), value)
+
+
+def test_thin_electric_propellers_with_the_same_sections_need_blade_angle_changes_of_opposite_sign(
+    calibration,
+):
+    """``calibrate_sections.py --blade-angle``: on the 9x6 the PE0 blade angle would have to fall by
+    0.70 deg and on the 10x5 rise by 0.78 deg to zero their signed thrust errors; both have E63 to
+    NACA 4412 sections, so no global section constant removes both errors."""
+    tool, data = calibration.load_tool(), calibration.DEFAULT_DATA
+    nine_by_six = calibration.blade_angle_change(tool, data, "apce_9x6")[0]
+    ten_by_five = calibration.blade_angle_change(tool, data, "apce_10x5")[0]
+    assert nine_by_six < -0.6 and ten_by_five > 0.7
+
+
+def test_repeat_sweeps_agree_far_closer_than_the_model(calibration):
+    """``calibrate_sections.py --repeatability``: the measured sweeps at the same rpm differ in CT by
+    0.0006 on average over their shared J (median 0.0003), a tenth of the model's error; the one
+    exception is a 9x4.5 pair at 6015-6018 rpm, 0.0102 apart in CT at equal CP."""
+    pairs = calibration.repeat_differences(calibration.DEFAULT_DATA)
+    spread = np.array([pair[-1] for pair in pairs])
+    assert len(pairs) == 26
+    assert spread.mean() < 0.0007 and np.median(spread) < 0.0004
+    outliers = [pair[:3] for pair in pairs if pair[-1] > 0.002]
+    assert [(folder, round(first), round(second)) for folder, first, second in outliers] == [
+        ("apce_9x4.5", 6018, 6015)
+    ]
