@@ -40,6 +40,54 @@ def no_flow_nodes(stations):
     return ~(np.real(stations.Re) > 0).reshape(stations.Re.shape[0], -1).all(axis=1)
 
 
+def solve_with_donors(solve, inputs, node_inputs, failed, status):
+    """Solve until no node fails that has not failed before: every failure found gives its nodes
+    the inputs of the first node that has not failed (:func:`~rotor_mdo.utils.node_masks.with_donor`)
+    and the nodes are solved again, so that the result at every other node is as alone.
+
+    Parameters
+    ----------
+    solve : callable
+        ``solve(values)`` solves at a dict of inputs and returns ``(result, failing, code)``:
+        ``failing`` (num_nodes,) True at the nodes whose analysis failed (None: none), ``code``
+        their status (an int, or an int array (num_nodes,)).
+    inputs : mapping
+        The component's inputs.
+    node_inputs : sequence of str
+        The inputs with a leading num_nodes axis that a failed node takes from its donor.
+    failed : ndarray of bool
+        (num_nodes,) the nodes failed before the first solve.
+    status : ndarray of int
+        (num_nodes,) the status of every node before the first solve.
+
+    Returns
+    -------
+    (result, status, failed, values)
+        The result of the last solve and the inputs it was found at (both None if every node has
+        failed), the status of every node with the codes of the failures found, and the mask of the
+        failed nodes (new arrays).
+
+    Raises
+    ------
+    RuntimeError
+        Where a solve fails at nodes that have all failed before (they have a donor's inputs, which
+        the solve before did not fail at).
+    """
+    status, failed = np.array(status), np.array(failed, dtype=bool)
+    while True:  # ends: every pass that does not return fails one more node
+        values = with_donor(inputs, node_inputs, failed)
+        if values is None:
+            return None, status, failed, None
+        result, failing, code = solve(values)
+        if failing is None or not np.any(failing):
+            return result, status, failed, values
+        new = failing & ~failed
+        if not np.any(new):
+            raise RuntimeError(f"the solve failed again at nodes {np.flatnonzero(failing).tolist()}")
+        status[new] = np.broadcast_to(code, status.shape)[new]
+        failed |= new
+
+
 def solve_reporting(solve, inputs, node_inputs, invalid, station_status):
     """The report-mode solve: every node that has an analysis solved, the others reported.
 
@@ -67,21 +115,16 @@ def solve_reporting(solve, inputs, node_inputs, invalid, station_status):
         the result has a root (the failed nodes' the donor's: loads, partials and the Newton steps
         of complex step are evaluated there), which the caller discards.
     """
-    status = np.where(invalid, INVALID_INPUT, SOLVED)
-    while True:  # ends: every pass that does not return fails one more node
-        values = with_donor(inputs, node_inputs, status != SOLVED)
-        if values is None:
-            return None, status, None
+
+    def solve_nodes(values):
         result, no_flow = solve(values)
-        if no_flow is None or not np.any(no_flow):
-            break
-        status[no_flow] = INVALID_INPUT
-    search = node_status(station_status())
-    failed = (status == SOLVED) & (search != SOLVED)
-    status[failed] = search[failed]
-    if np.any(failed):  # solved again with a donor there: every station of the result has a root
-        values = with_donor(inputs, node_inputs, status != SOLVED)
-        result = None if values is None else solve(values)[0]
+        if no_flow is not None and np.any(no_flow):  # the search is not run: no status to read
+            return result, no_flow, INVALID_INPUT
+        search = node_status(station_status())
+        return result, search != SOLVED, search
+
+    status = np.where(invalid, INVALID_INPUT, SOLVED)
+    result, status, _, values = solve_with_donors(solve_nodes, inputs, node_inputs, invalid, status)
     return result, status, values
 
 

@@ -4,6 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from rotor_mdo.airfoil.polar import Polar
+from rotor_mdo.bem.node_outcomes import solve_with_donors
 from rotor_mdo.bem.residual import prandtl_loss_factor
 from rotor_mdo.bem.station_residual import NOT_CONVERGED, SOLVED
 from rotor_mdo.ideal.ideal_condition import (
@@ -617,23 +618,22 @@ class LocalOperatingPointComp(om.ImplicitComponent):
 
     def _solve_reporting(self, real_inputs):
         """The states with the failed nodes' inputs those of the first good node (each failure found
-        adds its nodes and solves again), the status of every node and the mask of failed ones;
-        states None where every node has failed."""
+        adds its nodes and solves again: :func:`~rotor_mdo.bem.node_outcomes.solve_with_donors`),
+        the status of every node and the mask of failed ones; states None where every node has
+        failed."""
+
+        def solve(values):
+            try:
+                return self._solve_real(values), None, SOLVED
+            except _NodeFailure as failure:
+                return None, failure.nodes, failure.code
+
         nn = self.options["num_nodes"]
         failed = nonfinite_nodes(nn, *(real_inputs[name] for name in NODE_INPUTS))
-        status = np.full(nn, SOLVED)
-        while True:
-            values = with_donor(real_inputs, NODE_INPUTS, failed)
-            if values is None:
-                return None, status, failed
-            try:
-                return self._solve_real(values), status, failed
-            except _NodeFailure as failure:
-                new = failure.nodes & ~failed
-                if not np.any(new):  # cannot happen: a donor is a good node
-                    raise
-                status[new] = failure.code
-                failed |= new
+        states, status, failed, _ = solve_with_donors(
+            solve, real_inputs, NODE_INPUTS, failed, np.full(nn, SOLVED)
+        )
+        return states, status, failed
 
     def solve_nonlinear(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         real_inputs = {name: np.real(inputs[name]) for name in inputs}
