@@ -221,8 +221,6 @@ class IdealBladeShapeComp(om.ExplicitComponent):
         outputs["chord_from_torque"] = chord_from_torque
 
     def compute_partials(self, inputs, partials, discrete_inputs=None):
-        values = {}
-        self._partial_values(inputs, values)
         failed = None
         if self._report:
             chord = (
@@ -230,17 +228,16 @@ class IdealBladeShapeComp(om.ExplicitComponent):
                 * ideal_blade_shape(*self._arguments(inputs), self.options["num_blades"])[1]
             )
             failed, _ = self._failed_nodes(inputs, chord)
-            # The constant partial of twist in alpha, declared in setup_partials, zero there too.
-            alpha = self._operating_point_names()[0]
-            values["twist", alpha] = np.ones(int(np.prod(self._shape())))
-        set_node_rows(partials, values, failed)
+        set_node_rows(partials, self._partial_values(inputs), failed)
 
-    def _partial_values(self, inputs, partials):
-        """Every partial, flat and for all nodes, into the dict ``partials``."""
+    def _partial_values(self, inputs):
+        """Every partial, flat and for all nodes, as a dict {(of, wrt): values}; the constant one of
+        twist in alpha (declared in setup_partials) only in report mode, where its failed rows are zero."""
+        partials = {}
         u_x, u_theta, Vx, Vt, radius, Cl, Cd = self._arguments(inputs)
         blades = self.options["num_blades"]
         F = self._loss_factor(inputs)
-        _, lift, drag = self._operating_point_names()
+        alpha, lift, drag = self._operating_point_names()
         V = Vt - 0.5 * u_theta
         W2 = u_x * u_x + V * V
         W = np.sqrt(W2)
@@ -295,3 +292,6 @@ class IdealBladeShapeComp(om.ExplicitComponent):
             partials[output, drag] = (-c * dE["Cd"] / E).ravel()
             if self.options["uses_loss_factor"]:
                 partials[output, "loss_factor"] = (c / F).ravel()
+        if self._report:
+            partials["twist", alpha] = np.ones(int(np.prod(self._shape())))
+        return partials

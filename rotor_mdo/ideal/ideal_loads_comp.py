@@ -121,13 +121,11 @@ class IdealLoadsComp(om.ExplicitComponent):
             outputs[name] = value if failed is None else mark_nodes(value, failed)
 
     def compute_partials(self, inputs, partials):
-        values = {}
-        self._partial_values(inputs, values)
-        failed = self._failed_nodes(inputs)
-        set_node_rows(partials, values, failed)
+        set_node_rows(partials, self._partial_values(inputs), self._failed_nodes(inputs))
 
-    def _partial_values(self, inputs, partials):
-        """Every declared partial, flat and for all nodes, into the dict ``partials``."""
+    def _partial_values(self, inputs):
+        """Every declared partial, flat and for all nodes, as a dict {(of, wrt): values}."""
+        partials = {}
         # rho here is rho F: the velocity partials carry the loss factor too.
         u_x, u_theta, Vx, Vt, r, rho, omega, thrust, torque, thrust_star = self._loads(inputs)
         density = inputs["density"][:, np.newaxis]
@@ -159,3 +157,4 @@ class IdealLoadsComp(om.ExplicitComponent):
             partials["dQ_dr", "loss_factor"] = (torque / F).ravel()
             partials["dT_star_dr", "loss_factor"] = (thrust_star / F).ravel()
             partials["dE_dr", "loss_factor"] = ((omega * torque - Vx * thrust) / F).ravel()
+        return partials

@@ -93,13 +93,11 @@ class IdealLossFactorComp(om.ExplicitComponent):
         outputs["loss_factor"] = F if failed is None else mark_nodes(F, failed)
 
     def compute_partials(self, inputs, partials):
-        values = {}
-        self._partial_values(inputs, values)
-        failed = self._failed_nodes(inputs)
-        set_node_rows(partials, values, failed)
+        set_node_rows(partials, self._partial_values(inputs), self._failed_nodes(inputs))
 
-    def _partial_values(self, inputs, partials):
-        """Every partial, flat and for all nodes, into the dict ``partials``."""
+    def _partial_values(self, inputs):
+        """Every partial, flat and for all nodes, as a dict {(of, wrt): values}."""
+        partials = {}
         shape = self._shape()
         with np.errstate(invalid="ignore"):  # complex NaN at a failed node (report mode) stays NaN
             loss, u_x, V = self._loss(inputs)
@@ -113,3 +111,4 @@ class IdealLossFactorComp(om.ExplicitComponent):
         for name, value in (("rotor_radius", loss.d_rotor_radius), ("hub_radius", loss.d_hub_radius)):
             if name in self._radii():
                 partials["loss_factor", name] = station_values(value, shape)
+        return partials
