@@ -33,7 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from rotor_mdo.airfoil.polar import Polar, SectionTables
+from rotor_mdo.airfoil.polar import Polar, PolarEvaluation, SectionTables
 from rotor_mdo.airfoil.rmts_polar import CellPolynomials
 from rotor_mdo.airfoil.thickness_family import (
     NUM_OUTPUTS,
@@ -46,18 +46,12 @@ from rotor_mdo.airfoil.thickness_family import (
 DRAG_FIELDS = ("cd", "dcd_dalpha", "dcd_dre", "dcd_dt")
 
 
-class SectionEvaluation(NamedTuple):
-    """:class:`~rotor_mdo.airfoil.polar.PolarEvaluation`'s fields (same order), then the partials in
-    thickness ratio of Cl and Cd (per unit t)."""
-
-    cl: np.ndarray
-    cd: np.ndarray
-    dcl_dalpha: np.ndarray
-    dcl_dre: np.ndarray
-    dcd_dalpha: np.ndarray
-    dcd_dre: np.ndarray
-    dcl_dt: np.ndarray
-    dcd_dt: np.ndarray
+SectionEvaluation = NamedTuple(
+    "SectionEvaluation",
+    [*PolarEvaluation.__annotations__.items(), ("dcl_dt", np.ndarray), ("dcd_dt", np.ndarray)],
+)
+SectionEvaluation.__doc__ = """:class:`~rotor_mdo.airfoil.polar.PolarEvaluation`'s fields (same order), then
+the partials in thickness ratio of Cl and Cd (per unit t)."""
 
 
 def transition_weight(span_fraction, start, end):
