@@ -36,10 +36,11 @@ before and after.
 
 With ``--sections`` it only compares, in one run, the single polar with spanwise sections (a
 :class:`~rotor_mdo.airfoil.SpanwisePolar` of two thickness families), each through the compiled
-station kernels and through numpy, at 1 x 25 and 100 x 25.
+station kernels and through numpy, at 1 x 25 and 100 x 25; with ``--augmentation`` the polar
+without rotational augmentation (compiled and numpy) and with it (numpy, the only path it has).
 
 Usage: ``python benchmarks/bench_bem.py [--airfoil NAME|analytic] [--repeats N] [--quick]
-[--control-points N] [--sections]``
+[--control-points N] [--sections] [--augmentation]``
 """
 
 import argparse
@@ -63,7 +64,15 @@ MAX_PLAIN_SOLVES = 500
 
 
 def make_problem(
-    polar, num_nodes, num_radial, mode, control_points=None, direct=False, fused=False, compiled=True
+    polar,
+    num_nodes,
+    num_radial,
+    mode,
+    control_points=None,
+    direct=False,
+    fused=False,
+    compiled=True,
+    rotational_augmentation=False,
 ):
     """The benchmark rotor, with the design variables and responses declared as a driver would."""
     problem = om.Problem(reports=False)
@@ -77,6 +86,7 @@ def make_problem(
             num_control_points=control_points,
             fused=fused,
             compiled=compiled,
+            rotational_augmentation=rotational_augmentation,
         ),
         promotes=["*"],
     )
@@ -260,9 +270,11 @@ TARGET_EVALUATIONS = 12  # residual evaluations per solve
 FORMULATIONS = ("modular", "fused")
 
 
-def measure(polar, num_nodes, num_radial, fused, wrt, repeats, control_points, compiled=True):
+def measure(
+    polar, num_nodes, num_radial, fused, wrt, repeats, control_points, compiled=True, augmentation=False
+):
     """Median times (s) of run_model and of the totals by each method, and evaluations per solve."""
-    options = {"fused": fused, "compiled": compiled}
+    options = {"fused": fused, "compiled": compiled, "rotational_augmentation": augmentation}
     problem = make_problem(polar, num_nodes, num_radial, "rev", control_points, **options)
     problem.run_model()
     colored_problem = make_problem(polar, num_nodes, num_radial, "fwd", control_points, **options)
@@ -285,7 +297,7 @@ def measure(polar, num_nodes, num_radial, fused, wrt, repeats, control_points, c
         times["rev"] = median_time(problem.compute_totals, repeats)
         if not fused:
             direct_problem = make_problem(
-                polar, num_nodes, num_radial, "rev", control_points, direct=True, compiled=compiled
+                polar, num_nodes, num_radial, "rev", control_points, direct=True, **options
             )
             direct_problem.run_model()
             check_equal(direct_problem.compute_totals(), reference, "rev direct")
@@ -325,9 +337,17 @@ def main(argv=None):
         action="store_true",
         help="only compare the single polar with spanwise sections (SpanwisePolar), 1 x 25 and 100 x 25",
     )
+    parser.add_argument(
+        "--augmentation",
+        action="store_true",
+        help="only compare the polar without and with rotational augmentation, 1 x 25 and 100 x 25",
+    )
     args = parser.parse_args(argv)
     if args.sections:
         compare_sections(args.airfoil, args.repeats)
+        return
+    if args.augmentation:
+        compare_augmentation(args.airfoil, args.repeats)
         return
     if args.airfoil == "analytic":
         polar = analytic_polar()
@@ -436,31 +456,54 @@ def compare_sections(airfoil, repeats):
     from rotor_mdo.airfoil import load_polar
 
     single = load_polar(airfoil)
-    # (polar, compiled kernels): each also through numpy
     sections = spanwise_sections(25)
-    polars = {
-        "single": (single, True),
-        "single numpy": (single, False),
-        "spanwise": (sections, True),
-        "spanw. numpy": (sections, False),
-    }
-    print(
-        f"single polar {single.name} against {polars['spanwise'][0].name}; load average "
-        f"{os.getloadavg()[0]:.2f}"
+    print(f"single polar {single.name} against {sections.name}; load average {os.getloadavg()[0]:.2f}")
+    # label: (polar, compiled kernels, rotational augmentation); each also through numpy
+    compare_rows(
+        {
+            "single": (single, True, False),
+            "single numpy": (single, False, False),
+            "spanwise": (sections, True, False),
+            "spanw. numpy": (sections, False, False),
+        },
+        repeats,
     )
-    header = ("nodes", "form", "polar", "run_model", "totals", "per cond.", "ratio")
+
+
+def compare_augmentation(airfoil, repeats):
+    """The same comparison for rotational augmentation (which runs the numpy code) against the
+    library polar through the compiled kernels and through numpy."""
+    from rotor_mdo.airfoil import load_polar
+
+    single = load_polar(airfoil)
+    print(f"{single.name} without and with rotational augmentation; load average {os.getloadavg()[0]:.2f}")
+    compare_rows(
+        {
+            "compiled": (single, True, False),
+            "numpy": (single, False, False),
+            "augmented": (single, True, True),
+        },
+        repeats,
+    )
+
+
+def compare_rows(rows, repeats):
+    """Print run_model, fastest totals and their sum per condition of each row, and its ratio to
+    the first row's, at 1 x 25 and 100 x 25 in both formulations."""
+    header = ("nodes", "form", "case", "run_model", "totals", "per cond.", "ratio")
     print(" ".join(f"{name:>{width}}" for name, width in zip(header, (6, 8, 12, 10, 9, 10, 6), strict=True)))
+    first = next(iter(rows))
     for num_nodes in (1, 100):
         for form in FORMULATIONS:
             row = {}
-            for label, (polar, compiled) in polars.items():
+            for label, (polar, compiled, augmentation) in rows.items():
                 _, times, _, _ = measure(
-                    polar, num_nodes, 25, form == "fused", list(WRT), repeats, None, compiled
+                    polar, num_nodes, 25, form == "fused", list(WRT), repeats, None, compiled, augmentation
                 )
                 totals = min(value for key, value in times.items() if key != "run_model")
                 row[label] = (times["run_model"], totals, 1e3 * (times["run_model"] + totals) / num_nodes)
             for label, (run, totals, per) in row.items():
-                ratio = per / row["single"][2]
+                ratio = per / row[first][2]
                 print(
                     f"{num_nodes:>6} {form:>8} {label:>12} {1e3 * run:>10.2f} {1e3 * totals:>9.2f} "
                     f"{per:>10.3f} {ratio:>6.2f}"

@@ -62,6 +62,8 @@ class RotorModel:
     on_failure : {"raise", "report"}
         ``"report"``: a flight condition whose analysis fails gives NaN results and its ``status``
         (BEMGroup's option, with the fused formulation) instead of an AnalysisError for all.
+    rotational_augmentation : bool
+        The rotating blade's section lift (BEMGroup's option of that name) instead of the polar's.
     """
 
     def __init__(
@@ -76,6 +78,7 @@ class RotorModel:
         hub_loss=False,
         num_azimuthal=1,
         on_failure="raise",
+        rotational_augmentation=False,
     ):
         chord = np.asarray(chord, dtype=float)
         self.radius = float(radius)
@@ -86,6 +89,7 @@ class RotorModel:
         self.hub_loss = bool(hub_loss)
         self.num_azimuthal = int(num_azimuthal)
         self.on_failure = on_failure
+        self.rotational_augmentation = bool(rotational_augmentation)
         self._problems = {}
         self.set_blade(hub_radius, chord, twist)
 
@@ -165,6 +169,7 @@ class RotorModel:
                     airfoil=self.airfoil,
                     tip_loss=self.tip_loss,
                     hub_loss=self.hub_loss,
+                    rotational_augmentation=self.rotational_augmentation,
                     **({"fused": True, "on_failure": "report"} if self.on_failure == "report" else {}),
                 ),
                 promotes=["*"],

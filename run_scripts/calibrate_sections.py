@@ -1,11 +1,13 @@
 """Calibrate the two global constants of the spanwise-section model on the development propellers.
 
 The model: APC's PE0 geometry, sections and thickness ratios (``uiuc_validation.py --pe0``), the
-thickness families, Prandtl tip loss, 40 stations. The constants, the same for every propeller and
-every station: the transition setting Ncrit of the families' XFOIL polars, a discrete choice of
-NCRIT_CHOICES (5: a small rotor in a turbulent tunnel, chosen a priori before the Ncrit-9 families
-existed; 9: XFOIL's default, at which the UIUC tunnel's Clark-Y drag is nearest XFOIL's), and a factor
-k on every section's XFOIL drag (:data:`rotor_mdo.validation.apc_pe0.SECTION_NCRIT` and
+thickness families, Prandtl tip loss, rotational augmentation (Chaviaropoulos & Hansen's published
+correction, docs/theory.md; no constant of its own is fitted), 40 stations. The constants, the
+same for every propeller and every station: the transition setting Ncrit of the families' XFOIL
+polars, a discrete choice of NCRIT_CHOICES (5: a small rotor in a turbulent tunnel, chosen a
+priori before the Ncrit-9 families existed; 9: XFOIL's default, at which the UIUC tunnel's Clark-Y
+drag is nearest XFOIL's), and a factor k on every section's XFOIL drag
+(:data:`rotor_mdo.validation.apc_pe0.SECTION_NCRIT` and
 :data:`~rotor_mdo.validation.apc_pe0.SECTION_DRAG_FACTOR`). Nothing else is fitted.
 
 Development propellers: the nine UIUC propellers of ``validation_data/uiuc`` (APC Sport 10x6, slow
@@ -29,8 +31,9 @@ section's Cl (a factor on Cl and a shift of the zero-lift angle, each jointly wi
 factors). These trials are a check of this script only, not part of the model.
 
 Three diagnoses of the remaining thrust error, none a model setting: ``--rotational-augmentation``
-prints the errors with three published corrections of the 2-D lift for the rotating blade
-(:class:`TrialRotationalAugmentation`) and the drag factor the search would choose with each;
+prints the errors without rotational augmentation and with each of three published corrections of
+the 2-D lift for the rotating blade (:class:`TrialRotationalAugmentation`, on the model without its
+own; the second is the model's), and the drag factor the search would choose with each;
 ``--blade-angle`` the change of each propeller's PE0 blade angle that would zero its signed thrust
 error; ``--repeatability`` the measured differences between repeat sweeps at the same rpm.
 
@@ -50,6 +53,7 @@ from unittest import mock
 import numpy as np
 
 from rotor_mdo.airfoil.spanwise_polar import SpanwisePolar
+from rotor_mdo.bem.rotational_augmentation import ZeroLiftAngle, potential_lift, saturated_factor
 from rotor_mdo.studies import uiuc_validation
 from rotor_mdo.validation.apc_pe0 import SECTION_DRAG_FACTOR, SECTION_NCRIT
 from rotor_mdo.validation.uiuc_geometry import read_uiuc_geometry
@@ -102,8 +106,6 @@ AUGMENTATION_TRIALS = {
     "Chaviaropoulos & Hansen 2000": (2.2, 1.0, 4.0, 0.0),
     "Lindenburg 2004": (3.1, 2.0, 0.0, 2.0),
 }
-ZERO_LIFT_RE = 1.0e5  # the middle of the development blades' Re (3e4-3e5)
-ZERO_LIFT_SEARCH_DEG = (-12.0, 6.0)  # where the sections' Cl rises through zero
 
 
 class TrialLiftSections(SpanwisePolar):
@@ -132,16 +134,14 @@ class TrialLiftSections(SpanwisePolar):
 
 
 class TrialRotationalAugmentation(SpanwisePolar):
-    """The PE0 sections with the lift a rotating blade gains over the 2-D section, for the
-    ``--rotational-augmentation`` trials only (not part of the model).
+    """The PE0 sections with a published rotational augmentation, for the
+    ``--rotational-augmentation`` trials only, on the model without its own correction.
 
-    At every station Cl = Cl_2D + f (Cl_inv - Cl_2D), with f = min(a (c/r)^h cos^n(theta)
-    cos^m(phi), 1) (theta the blade angle, phi = theta - alpha the inflow angle, so cos phi is
-    Omega r / W) and Cl_inv = pi sin 2(alpha - alpha_0): the potential-flow lift 2 pi (alpha -
-    alpha_0) of the published corrections to first order, kept bounded so that the correction
-    vanishes at 90 deg, where the 2-D section holds. alpha_0 is the section's zero-lift angle at
-    ``ZERO_LIFT_RE``. Drag is left as the 2-D section's, as in the corrections tried. Partials
-    follow (alpha_0 held fixed in thickness and Re).
+    The model's correction (:mod:`rotor_mdo.bem.rotational_augmentation`: Cl = Cl_2D + f (Cl_inv -
+    Cl_2D) with Cl_inv = pi sin 2(alpha - alpha_0), alpha_0 the section's own at the station's Re,
+    f saturated below 1) with each author's f = a (c/r)^h cos^n(theta) cos^m(phi) (theta the blade
+    angle, phi = theta - alpha the inflow angle, cos phi = Omega r / W). With Chaviaropoulos &
+    Hansen's (a, h, n, m) it is the model's own correction. Partials follow.
     """
 
     @classmethod
@@ -154,44 +154,34 @@ class TrialRotationalAugmentation(SpanwisePolar):
         trial.station_twist = np.interp(stations, apc.station_radius / apc.radius, apc.twist)
         trial.station_factor = a * (chord / stations) ** h * np.cos(trial.station_twist) ** n
         trial.inflow_power = m
-        trial.zero_lift_angle = zero_lift_angles(polar, stations.size)
+        trial.zero_lift = ZeroLiftAngle(polar)
         return trial
 
     def evaluate(self, alpha, Re):
         result = super().evaluate(alpha, Re)
         alpha = np.broadcast_to(np.asarray(alpha, dtype=float), result.cl.shape)
+        Re = np.broadcast_to(np.asarray(Re, dtype=float), result.cl.shape)
         radial = self._radial_stations(alpha.shape) if self._radial_index is None else self._radial_index
-
-        def at_stations(values):
-            return values[radial].reshape(alpha.shape)
-
-        inflow = np.cos(at_stations(self.station_twist) - alpha)
-        inflow_slope = np.sin(at_stations(self.station_twist) - alpha)  # d cos(theta - alpha) / d alpha
+        radial = radial.reshape(alpha.shape)
+        inflow = np.cos(self.station_twist[radial] - alpha)
         m = self.inflow_power
-        raw = at_stations(self.station_factor) * inflow**m
-        raw_slope = at_stations(self.station_factor) * m * inflow ** (m - 1) * inflow_slope if m else 0.0
-        capped = raw >= 1.0
-        factor = np.where(capped, 1.0, raw)
-        factor_slope = np.where(capped, 0.0, raw_slope)
-        angle = 2.0 * (alpha - at_stations(self.zero_lift_angle))
-        potential, potential_slope = np.pi * np.sin(angle), 2.0 * np.pi * np.cos(angle)
+        raw = self.station_factor[radial] * inflow**m
+        # d cos^m(theta - alpha) / d alpha = m cos^(m-1)(theta - alpha) sin(theta - alpha)
+        raw_slope = (
+            self.station_factor[radial] * m * inflow ** (m - 1) * np.sin(self.station_twist[radial] - alpha)
+        )
+        factor, saturation_slope = saturated_factor(raw)
+        zero_lift, d_zero_lift_d_re = self.zero_lift.at(Re, radial)
+        potential, potential_slope = potential_lift(alpha, zero_lift)
         gain = potential - result.cl
         return result._replace(
             cl=result.cl + factor * gain,
-            dcl_dalpha=result.dcl_dalpha
-            + factor * (potential_slope - result.dcl_dalpha)
-            + factor_slope * gain,
-            dcl_dre=(1.0 - factor) * result.dcl_dre,
+            dcl_dalpha=(1.0 - factor) * result.dcl_dalpha
+            + factor * potential_slope
+            + saturation_slope * raw_slope * gain,
+            dcl_dre=(1.0 - factor) * result.dcl_dre - factor * potential_slope * d_zero_lift_d_re,
             dcl_dt=(1.0 - factor) * result.dcl_dt,
         )
-
-
-def zero_lift_angles(polar, num_radial):
-    """The zero-lift angle (rad) of each station's section at ``ZERO_LIFT_RE``, from Cl on a grid."""
-    grid = np.radians(np.linspace(*ZERO_LIFT_SEARCH_DEG, 181))
-    alpha = np.repeat(grid[:, None], num_radial, axis=1)
-    lift = polar.evaluate(alpha, np.full(alpha.shape, ZERO_LIFT_RE)).cl
-    return np.array([np.interp(0.0, lift[:, station], grid) for station in range(num_radial)])
 
 
 def load_tool():
@@ -208,17 +198,19 @@ def sweeps(folder):
     )
 
 
-def propeller_summaries(tool, data, drag_factor, ncrit=SECTION_NCRIT, propellers=None):
+def propeller_summaries(tool, data, drag_factor, ncrit=SECTION_NCRIT, propellers=None, augmentation=True):
     """{propeller: the validation tool's summary} of the PE0 model with this drag factor and the
-    thickness families at this Ncrit, for the development propellers (or those named)."""
+    thickness families at this Ncrit, for the development propellers (or those named);
+    ``augmentation`` False: without the model's rotational augmentation."""
     summaries = {}
     for folder, pe0 in DEVELOPMENT:
         if propellers is not None and folder not in propellers:
             continue
         performance = [str(path) for path in sweeps(data / "uiuc" / folder)]
+        flag = "--rotational-augmentation" if augmentation else "--no-rotational-augmentation"
         argv = ["--pe0", str(data / "apc_pe0" / pe0), "--performance", *performance,
                 "--blades", "2", "--drag-factor", repr(float(drag_factor)), "--ncrit", repr(float(ncrit)),
-                "--no-plots"]  # fmt: skip
+                "--no-plots", flag]  # fmt: skip
         args = tool.build_parser().parse_args(argv)
         with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -337,7 +329,7 @@ def augmented_summaries(tool, data, coefficients, drag_factor=SECTION_DRAG_FACTO
         return TrialRotationalAugmentation.wrap(polar, apc, r_over_radius, coefficients)
 
     with mock.patch.object(uiuc_validation, "section_polar", trial_polar):
-        return propeller_summaries(tool, data, drag_factor)
+        return propeller_summaries(tool, data, drag_factor, augmentation=False)
 
 
 def summary_errors(summaries):
@@ -350,6 +342,8 @@ def summary_errors(summaries):
 def augmentation_report(tool, data):
     """Print, for each published rotational augmentation, the errors and the signed thrust error by
     band of J at the frozen drag factor, then the drag factor the calibration would choose with it."""
+    without = summary_errors(propeller_summaries(tool, data, SECTION_DRAG_FACTOR, augmentation=False))
+    print_errors(f"no rotational augmentation, k = {SECTION_DRAG_FACTOR:.2f}", without)
     for label, coefficients in AUGMENTATION_TRIALS.items():
         summaries = augmented_summaries(tool, data, coefficients)
         print_errors(

@@ -828,16 +828,18 @@ Re-dependent Ncrit-9 polar, whose thrust is low by 0.015 on average.
 file names (AIRFOIL1 inboard of its station, AIRFOIL2 outboard of its own, a C1 smoothstep between
 them; APC12 = NACA 4412) at the file's thickness ratio at every station, each from its thickness
 family at Ncrit 5 (`rotor_mdo.airfoil.ThicknessFamily`: XFOIL runs of the section scaled to 4-25 %,
-interpolated in thickness by a cubic spline), tip loss, 40 stations, and two global constants. The
-first is a factor on the section drag, `SECTION_DRAG_FACTOR = 1.32`, found by
-`run_scripts/calibrate_sections.py` on these nine development propellers only (every wind-tunnel
-sweep), minimising the mean over the propellers of mean |dCT| / 0.005 + mean |dCP| / 0.004 +
-near-peak mean |d eta| / 0.03 (golden section on [0.8, 2.0]; 4.674 at 1, 4.291 at 1.32). The second
-is the families' Ncrit, a choice of 5 or 9 (`SECTION_NCRIT`, each with its own golden section on
-the drag factor, the lower objective kept): examined on the two propellers with Clark-Y sections,
-the one family with Ncrit-9 members, it stays at 5. The factor is of the size the UIUC tunnel
-measured on Clark-Y: 1.38-1.53 times XFOIL's drag at Ncrit 5, equal Cl, Re 6e4-1e5. Below the
-families' lowest Re (2e4) the drag follows Cd ~ Re^-0.7 (the exponent measured in
+interpolated in thickness by a cubic spline), tip loss, rotational augmentation (Chaviaropoulos &
+Hansen's published correction of the lift for the rotating blade, docs/theory.md; no constant of
+its own), 40 stations, and two global constants. The first is a factor on the section drag,
+`SECTION_DRAG_FACTOR = 1.32`, found by `run_scripts/calibrate_sections.py` on these nine
+development propellers only (every wind-tunnel sweep), minimising the mean over the propellers of
+mean |dCT| / 0.005 + mean |dCP| / 0.004 + near-peak mean |d eta| / 0.03 (golden section on [0.8,
+2.0]; 4.185 at 1, 3.694 at 1.32; without the rotational augmentation the search ended at 1.32 too,
+4.291). The second is the families' Ncrit, a choice of 5 or 9 (`SECTION_NCRIT`, each with its own
+golden section on the drag factor, the lower objective kept): examined on the two propellers with
+Clark-Y sections, the one family with Ncrit-9 members, it stays at 5. The factor is of the size the
+UIUC tunnel measured on Clark-Y: 1.38-1.53 times XFOIL's drag at Ncrit 5, equal Cl, Re 6e4-1e5.
+Below the families' lowest Re (2e4) the drag follows Cd ~ Re^-0.7 (the exponent measured in
 `docs/section_data.md`) instead of being clamped.
 
 Mean over the nine propellers:
@@ -845,32 +847,37 @@ Mean over the nine propellers:
 | model | mean of mean abs dCT | mean of mean abs dCP | mean of near-peak abs d eta |
 |---|---|---|---|
 | one airfoil at nominal thickness, UIUC geometry (the reference above) | 0.0092 | 0.0067 | 0.067 |
-| PE0 geometry, sections and thickness, XFOIL drag as is | 0.0088 | 0.0068 | 0.037 |
-| PE0 geometry, sections and thickness, drag x 1.32 (frozen) | 0.0090 | 0.0057 | 0.032 |
+| PE0 geometry, sections, thickness, XFOIL drag as is, no rotational augmentation | 0.0088 | 0.0068 | 0.037 |
+| PE0 geometry, sections, thickness, drag x 1.32, no rotational augmentation | 0.0090 | 0.0057 | 0.032 |
+| PE0 geometry, sections, thickness, drag x 1.32, rotational augmentation (frozen) | 0.0075 | 0.0045 | 0.032 |
 | targets | 0.005 | 0.004 | 0.03 |
 
-The near-peak eta error halves; CP improves by 15 %, CT not: the targets for CT and CP are not
-reached. The CT error is largest on the 4.2x4 (0.024, the smallest blades at the lowest Re), the
-slow flyer (0.012) and the Sport 10x6 (0.010).
+Against the single airfoil on UIUC's geometry the frozen model cuts the CT error by 18 %, the CP
+error by a third and the near-peak eta error by half; the targets are not reached (the eta error
+0.0318 against 0.03). The CT error is largest on the 4.2x4 (0.014, the smallest blades at the
+lowest Re), the Sport 10x6 (0.010) and the slow flyer (0.009); it has a sign of its own per
+propeller, which no global constant removes ([calibration.md](calibration.md)).
 
 | propeller | PE0 | mean abs dCT | mean abs dCP | near-peak abs d eta | drag as is: dCT / dCP / d eta |
 |---|---|---|---|---|---|
-| apcsp_10x6 | 10x6 | 0.0099 | 0.0068 | 0.010 | 0.0095 / 0.0086 / 0.043 |
-| apcsf_10x7 | 10x7SF | 0.0115 | 0.0076 | 0.048 | 0.0114 / 0.0079 / 0.014 |
-| apce_10x5 | 10x5E | 0.0065 | 0.0037 | 0.037 | 0.0062 / 0.0052 / 0.042 |
-| apce_9x4.5 | 9x45E | 0.0048 | 0.0018 | 0.034 | 0.0049 / 0.0018 / 0.062 |
-| apce_9x6 | 9x6E | 0.0074 | 0.0047 | 0.021 | 0.0077 / 0.0035 / 0.052 |
-| apce_11x7 | 11x7E | 0.0034 | 0.0020 | 0.014 | 0.0033 / 0.0028 / 0.040 |
-| apce_11x10 | 11x10E | 0.0061 | 0.0068 | 0.026 | 0.0063 / 0.0065 / 0.046 |
-| apce_16x8 | 16x8E | 0.0076 | 0.0022 | 0.040 | 0.0075 / 0.0024 / 0.023 |
-| apcff_4.2x4 | 42x4 | 0.0238 | 0.0152 | 0.062 | 0.0224 / 0.0222 / 0.010 |
+| apcsp_10x6 | 10x6 | 0.0098 | 0.0071 | 0.009 | 0.0094 / 0.0088 / 0.042 |
+| apcsf_10x7 | 10x7SF | 0.0094 | 0.0050 | 0.054 | 0.0090 / 0.0070 / 0.019 |
+| apce_10x5 | 10x5E | 0.0080 | 0.0045 | 0.041 | 0.0077 / 0.0061 / 0.042 |
+| apce_9x4.5 | 9x45E | 0.0035 | 0.0013 | 0.036 | 0.0035 / 0.0025 / 0.058 |
+| apce_9x6 | 9x6E | 0.0053 | 0.0031 | 0.019 | 0.0055 / 0.0022 / 0.050 |
+| apce_11x7 | 11x7E | 0.0038 | 0.0022 | 0.014 | 0.0036 / 0.0033 / 0.038 |
+| apce_11x10 | 11x10E | 0.0061 | 0.0047 | 0.024 | 0.0066 / 0.0042 / 0.046 |
+| apce_16x8 | 16x8E | 0.0079 | 0.0023 | 0.040 | 0.0078 / 0.0025 / 0.022 |
+| apcff_4.2x4 | 42x4 | 0.0140 | 0.0105 | 0.049 | 0.0125 / 0.0171 / 0.015 |
 
-`tests/validation/test_section_calibration.py` asserts the frozen model's figures (0.0091, 0.0058,
-0.0325 at most: the reached values rounded up).
+`tests/validation/test_section_calibration.py` asserts the frozen model's figures (0.0076, 0.0046,
+0.0319 at most: the reached values rounded up) and those without the rotational augmentation
+(0.0091, 0.0058, 0.0325).
 
 How the two constants were chosen, with the command that gives each figure, is on its own page,
-[calibration.md](calibration.md): the second constant (Ncrit 5 or 9), where the thrust error lies by
-advance ratio, and why there is no lift constant.
+[calibration.md](calibration.md): the rotational augmentation against the model without it and
+two other published corrections, the second constant (Ncrit 5 or 9), where the thrust error lies
+by advance ratio, why there is no lift constant, and what the per-propeller errors point to.
 
 ### Blade angle: UIUC against APC on the slow flyer
 
@@ -890,7 +897,7 @@ approximately, UIUC notes), APC gives the design of the mold, and on this thin b
 most toward the tip. The performance data side with APC's angle: the zero-thrust J of the four
 sweeps that reach it is 0.83-0.87 measured, 0.78-0.80 with the PE0 model and 0.69-0.71 with UIUC's
 geometry and the same sections; mean |dCT| 0.0114 against 0.0266, near-peak |d eta| 0.014 against
-0.168 (sections at the PE0 thickness, drag as XFOIL gives it).
+0.168 (sections at the PE0 thickness, drag as XFOIL gives it, no rotational augmentation).
 
 ## Ramasamy hover rotor
 

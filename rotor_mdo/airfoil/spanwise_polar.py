@@ -184,7 +184,15 @@ class SpanwisePolar(Polar):
         ------
         ValueError
             For non-finite alpha or Re, Re <= 0, or arrays that do not hold the stations.
+        TypeError
+            For complex alpha or Re: the sections are evaluated in real arithmetic, so a complex
+            step cannot pass through them (check derivatives by finite differences).
         """
+        if np.iscomplexobj(alpha) or np.iscomplexobj(Re):
+            raise TypeError(
+                f"{self.name}: spanwise sections are evaluated in real arithmetic; a complex step "
+                "cannot pass through them (check derivatives with method='fd')"
+            )
         alpha, Re = np.broadcast_arrays(np.asarray(alpha, dtype=float), np.asarray(Re, dtype=float))
         if not (np.isfinite(alpha).all() and np.isfinite(Re).all() and (Re > 0).all()):
             raise ValueError(f"{self.name}: alpha and Re must be finite and Re positive")

@@ -13,7 +13,9 @@ from rotor_mdo.bem.fused_rotor_comp import FusedRotorComp
 from rotor_mdo.bem.loads_comp import LoadsComp
 from rotor_mdo.bem.performance_comp import PerformanceComp
 from rotor_mdo.bem.phi_comp import PhiComp
+from rotor_mdo.bem.rotational_augmentation_comp import RotationalAugmentationComp
 from rotor_mdo.bem.rotor_integration_comp import RotorIntegrationComp
+from rotor_mdo.bem.station_residual import declare_augmentation_option
 from rotor_mdo.geometry.blade_geometry_comp import BladeGeometryComp, span_fractions
 from rotor_mdo.inflow.inflow_comp import InflowComp
 from rotor_mdo.utils.options import (
@@ -141,6 +143,7 @@ class BEMGroup(om.Group):
         )
         declare_compiled_option(self.options)
         declare_failure_option(self.options)
+        declare_augmentation_option(self.options)
 
     def setup(self):
         opt = self.options
@@ -160,6 +163,7 @@ class BEMGroup(om.Group):
         shape_opts = {name: opt[name] for name in ("num_nodes", "num_radial", "num_azimuthal")}
         loss_opts = {name: opt[name] for name in ("num_blades", "tip_loss", "hub_loss")}
         search_opts = {name: opt[name] for name in ("tolerance", "max_iterations", "compiled")}
+        augmentation = opt["rotational_augmentation"]
         if opt["fused"]:
             rotor = FusedRotorComp(
                 **shape_opts,
@@ -168,6 +172,7 @@ class BEMGroup(om.Group):
                 polar=polar,
                 atmosphere=opt["atmosphere"],
                 on_failure=opt["on_failure"],
+                rotational_augmentation=augmentation,
             )
             self.add_subsystem("rotor", rotor, promotes=["*", ("omega", "rpm")])
         else:
@@ -180,13 +185,28 @@ class BEMGroup(om.Group):
             # With "report", a failed node's phi is NaN: every component below gives NaN and zero
             # partials at a node with a NaN input.
             failure = {"on_failure": opt["on_failure"]}
-            phi = PhiComp(**shape_opts, **loss_opts, **search_opts, **failure, polar=polar)
+            phi = PhiComp(
+                **shape_opts,
+                **loss_opts,
+                **search_opts,
+                **failure,
+                polar=polar,
+                rotational_augmentation=augmentation,
+            )
             self.add_subsystem("phi", phi, promotes=["*"])
             aoa = AngleOfAttackComp(**shape_opts, **failure)
             self.add_subsystem("angle_of_attack", aoa, promotes=["*"])
+            # With rotational augmentation the polar's Cl is the 2-D section's, Cl_2d, and Cl the
+            # rotating section's.
+            coefficients = PolarComp(**shape_opts, **failure, polar=polar)
             self.add_subsystem(
-                "coefficients", PolarComp(**shape_opts, **failure, polar=polar), promotes=["*"]
+                "coefficients", coefficients, promotes=["*", ("Cl", "Cl_2d")] if augmentation else ["*"]
             )
+            if augmentation:
+                rotating = RotationalAugmentationComp(
+                    **shape_opts, **failure, num_blades=opt["num_blades"], polar=polar
+                )
+                self.add_subsystem("rotational_augmentation", rotating, promotes=["*"])
             loads = LoadsComp(**shape_opts, **loss_opts, **failure)
             self.add_subsystem("loads", loads, promotes=["*", ("omega", "rpm")])
             self.add_subsystem("integration", RotorIntegrationComp(**shape_opts, **failure), promotes=["*"])

@@ -53,7 +53,7 @@ def _numpy_load_arguments(residual, solution, omega, polar=None):
     PolarEvaluation there (evaluated if None), ``omega`` (rad/s) broadcast against the stations."""
     phi, stations = solution.phi, solution.stations
     if polar is None:
-        polar = residual.polar.evaluate(stations.twist - phi, stations.Re)
+        polar = residual.section(phi, stations)[0]
     loss = residual.loss(phi, stations, solution.radii)
     return load_arguments(solution, polar, omega, loss)
 

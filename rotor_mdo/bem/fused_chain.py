@@ -128,6 +128,10 @@ def station_totals(partials, sensitivities):
         "rotor_radius": p["rotor_radius"],
         "hub_radius": p["hub_radius"],
     }
+    if d.lift_geometry is not None:
+        # Rotational augmentation: Cl depends on sigma and the blade angle beyond alpha.
+        explicit["sigma"] = explicit["sigma"] + p["Cl"] * d.lift_geometry.sigma
+        explicit["twist"] = explicit["twist"] + p["Cl"] * d.lift_geometry.twist
     totals = {name: along_phi * (-getattr(d, name) / d.phi) + explicit[name] for name in STATION_INPUTS}
     for name in EXPLICIT_INPUTS:
         totals[name] = p[name]

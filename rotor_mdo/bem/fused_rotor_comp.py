@@ -113,7 +113,12 @@ class FusedRotorComp(om.ExplicitComponent):
         self._span_fraction = span_fractions(nr)
         self._azimuth = azimuth_sines_cosines(na) if na > 1 else None
         self._station_residual = StationResidual(
-            opt["polar"], opt["num_blades"], opt["tip_loss"], opt["hub_loss"], opt["compiled"]
+            opt["polar"],
+            opt["num_blades"],
+            opt["tip_loss"],
+            opt["hub_loss"],
+            opt["compiled"],
+            opt["rotational_augmentation"],
         )
         self._isa = opt["atmosphere"] == "isa"
         in_plane = ["Vy", "Vz"] if na > 1 else []

@@ -106,6 +106,7 @@ class PhiComp(om.ImplicitComponent):
             self.options["tip_loss"],
             self.options["hub_loss"],
             self.options["compiled"],
+            self.options["rotational_augmentation"],
         )
 
     def setup_partials(self):

@@ -28,6 +28,7 @@ from rotor_mdo.bem.residual import (
     momentum_residual_offset,
     prandtl_loss_factor,
 )
+from rotor_mdo.bem.rotational_augmentation import augmented_evaluation, zero_lift_table
 from rotor_mdo.utils.options import (
     declare_compiled_option,
     declare_failure_option,
@@ -36,6 +37,7 @@ from rotor_mdo.utils.options import (
     declare_search_options,
     declare_station_options,
 )
+from rotor_mdo.utils.shapes import along_axis
 
 # The outcome of a flight condition (node) with ``on_failure="report"``: its ``status`` output.
 # Station outcomes (SOLVED, NO_BRACKET, NOT_CONVERGED) are those of the compiled search.
@@ -81,6 +83,9 @@ class ResidualSensitivities(NamedTuple):
     polar: object  # the PolarEvaluation at alpha = twist - phi
     loss: object  # the LossFactor, or None without loss
     thickness: object = None  # dR/dt where the polar's sections have a thickness ratio t, else None
+    # With rotational augmentation, the LiftGeometryPartials of Cl (in sigma and the blade angle at
+    # fixed alpha), else None.
+    lift_geometry: object = None
 
 
 def declare_residual_options(options, blade=False):
@@ -94,6 +99,19 @@ def declare_residual_options(options, blade=False):
     declare_search_options(options)
     declare_compiled_option(options)
     declare_failure_option(options)
+    declare_augmentation_option(options)
+
+
+def declare_augmentation_option(options):
+    """Declare ``rotational_augmentation``: the rotating blade's lift of
+    :mod:`~rotor_mdo.bem.rotational_augmentation` instead of the 2-D polar's."""
+    options.declare(
+        "rotational_augmentation",
+        types=bool,
+        default=False,
+        desc="correct the polar's lift for the rotating blade (Chaviaropoulos & Hansen 2000: stall "
+        "delayed inboard, where the chord is large against the radius); runs the numpy code",
+    )
 
 
 def node_status(station_status):
@@ -122,9 +140,12 @@ class StationResidual:
         the polar has :meth:`~rotor_mdo.airfoil.polar.Polar.compiled_tables` and the inputs are real;
         the vectorised numpy search otherwise (and always with False). Both take the same steps; the
         kernel avoids numpy's per-call cost.
+    rotational_augmentation : bool
+        Cl of the rotating blade (:mod:`~rotor_mdo.bem.rotational_augmentation`) instead of the
+        polar's, about the zero-lift angle of ``polar``'s sections as given; the numpy code runs.
     """
 
-    def __init__(self, polar, num_blades, tip_loss, hub_loss, compiled=True):
+    def __init__(self, polar, num_blades, tip_loss, hub_loss, compiled=True, rotational_augmentation=False):
         self.polar = polar
         self.base_polar = polar
         # The thickness ratios ``polar`` was last bound to (use_thickness), None before.
@@ -137,8 +158,11 @@ class StationResidual:
         # NOT_CONVERGED).
         self.station_status = None
         # The polar's tables for the compiled kernels, None where the numpy code is used.
-        self.compiled = compiled
-        self.compiled_tables = polar.compiled_tables() if compiled else None
+        # The sections' zero-lift angle alpha_0(Re); None without rotational augmentation (which
+        # the compiled kernels do not hold).
+        self.zero_lift = zero_lift_table(polar) if rotational_augmentation else None
+        self.compiled = compiled and not rotational_augmentation
+        self.compiled_tables = polar.compiled_tables() if self.compiled else None
         self.loss_settings = loss_settings(num_blades, tip_loss, hub_loss)
 
     def use_thickness(self, thickness):
@@ -150,6 +174,25 @@ class StationResidual:
         self.polar = self.base_polar.with_thickness(thickness)
         self.thickness = np.array(thickness, copy=True)
         self.compiled_tables = self.polar.compiled_tables() if self.compiled else None
+
+    def section(self, phi, stations, polar=None, subset=None):
+        """The sections' coefficients and partials at alpha = twist - phi: the PolarEvaluation of
+        ``polar`` (default :attr:`polar`), with rotational augmentation that of the rotating blade,
+        and the :class:`~rotor_mdo.bem.rotational_augmentation.LiftGeometryPartials` of its Cl (None
+        without). ``subset``: (station shape, flat indices) where ``stations`` are those stations."""
+        alpha = stations.twist - phi
+        evaluation = (self.polar if polar is None else polar).evaluate(alpha, stations.Re)
+        if self.zero_lift is None:
+            return evaluation, None
+        if subset is None:
+            radial = along_axis(np.arange(np.shape(alpha)[1]), 1, np.ndim(alpha))
+        else:
+            full_shape, index = subset
+            radial = np.unravel_index(index, full_shape)[1]
+        zero_lift = self.zero_lift.at(stations.Re, radial)
+        return augmented_evaluation(
+            evaluation, alpha, stations.sigma, stations.twist, zero_lift, self.num_blades
+        )
 
     def loss(self, phi, stations, radii, at_wake_angle=True):
         """Prandtl loss factor and partials at the :class:`Stations` ``stations``, or None when no
@@ -163,16 +206,21 @@ class StationResidual:
 
     def residual(self, phi, stations, radii):
         """R(phi) (m/s) at every station; ``radii`` is (R, R_hub), or None without loss."""
-        cl, cd = self.polar.coefficients(stations.twist - phi, stations.Re)
+        if self.zero_lift is None:
+            cl, cd = self.polar.coefficients(stations.twist - phi, stations.Re)
+        else:
+            evaluation = self.section(phi, stations)[0]
+            cl, cd = evaluation.cl, evaluation.cd
         loss = self.loss(phi, stations, radii)
         return bem_residual(
             phi, cl, cd, stations.sigma, stations.Vx, stations.Vt, 1.0 if loss is None else loss.F
         )
 
-    def residual_and_slope(self, phi, stations, radii, polar=None):
+    def residual_and_slope(self, phi, stations, radii, polar=None, subset=None):
         """R(phi) and its total derivative dR/dphi (through the polar and F), one polar call;
-        ``polar`` is the Polar of these stations (default :attr:`polar`)."""
-        polar = (self.polar if polar is None else polar).evaluate(stations.twist - phi, stations.Re)
+        ``polar`` is the Polar of these stations (default :attr:`polar`), ``subset`` as in
+        :meth:`section`."""
+        polar = self.section(phi, stations, polar, subset)[0]
         loss = self.loss(phi, stations, radii)
         F = 1.0 if loss is None else loss.F
         return bem_residual_and_slope(
@@ -246,7 +294,8 @@ class StationResidual:
             if index is None:
                 return self.residual_and_slope(phi, real_stations, real_radii)
             subset = Stations(*(x[index] for x in flat))
-            return self.residual_and_slope(phi, subset, real_radii, self.polar.restricted(shape, index))
+            restricted = self.polar.restricted(shape, index)
+            return self.residual_and_slope(phi, subset, real_radii, restricted, (shape, index))
 
         def start_offset(phi, index):
             return self.start_offset(phi, Stations(*(x[index] for x in flat)), real_radii)
@@ -310,9 +359,9 @@ class StationResidual:
         om.AnalysisError
             Where dR/dphi is zero (a double root), naming the stations.
         """
-        polar = self.polar.evaluate(stations.twist - phi, stations.Re)
+        polar, lift_geometry = self.section(phi, stations)
         loss = self.loss(phi, stations, radii)
-        d = residual_sensitivities(phi, polar, loss, stations.sigma, stations.Vx, stations.Vt)
+        d = residual_sensitivities(phi, polar, loss, stations.sigma, stations.Vx, stations.Vt, lift_geometry)
         singular = np.real(d.phi) == 0
         if ignore is not None:
             singular &= ~ignore
@@ -323,7 +372,7 @@ class StationResidual:
         return d
 
 
-def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt):
+def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt, lift_geometry=None):
     """Partials of R (eq. 37 times Vt) at ``phi``: dR/dphi through the polar (alpha = twist - phi)
     and the loss factor, and dR/d(each station input).
 
@@ -337,6 +386,8 @@ def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt):
         The Prandtl loss factor at the wake angle and its partials, None without loss.
     sigma, Vx, Vt : array_like
         Local solidity (unitless) and inflow velocities without induction (m/s).
+    lift_geometry : LiftGeometryPartials, optional
+        With rotational augmentation, dCl/dsigma and dCl/d(blade angle) at fixed alpha.
 
     Returns
     -------
@@ -346,6 +397,10 @@ def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt):
     d = bem_residual_partials(phi, polar.cl, polar.cd, sigma, Vx, Vt, F)
     dR_dtwist = d.Cl * polar.dcl_dalpha + d.Cd * polar.dcd_dalpha
     dR_dphi = d.phi - dR_dtwist
+    dR_dsigma = d.sigma
+    if lift_geometry is not None:
+        dR_dsigma = dR_dsigma + d.Cl * lift_geometry.sigma
+        dR_dtwist = dR_dtwist + d.Cl * lift_geometry.twist
     zero = np.zeros(np.shape(phi))
     through_F = {"radius": zero, "rotor_radius": zero, "hub_radius": zero}
     dR_dVx, dR_dVt = d.Vx, d.Vt
@@ -361,7 +416,7 @@ def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt):
         dR_dVt = dR_dVt + d.F * loss.d_Vt
     return ResidualSensitivities(
         phi=dR_dphi,
-        sigma=d.sigma,
+        sigma=dR_dsigma,
         twist=dR_dtwist,
         radius=through_F["radius"],
         Vx=dR_dVx,
@@ -372,6 +427,7 @@ def residual_sensitivities(phi, polar, loss, sigma, Vx, Vt):
         polar=polar,
         loss=loss,
         thickness=d.Cl * polar.dcl_dt + d.Cd * polar.dcd_dt if hasattr(polar, "dcl_dt") else None,
+        lift_geometry=lift_geometry,
     )
 
 

@@ -118,6 +118,13 @@ def build_parser(default_out=DEFAULT_OUT, prog=None):
         default=None,
         help="library airfoil name (rotor_mdo.airfoil.load_polar) or ANALYTIC, one for the whole blade",
     )
+    parser.add_argument(
+        "--rotational-augmentation",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="the rotating blade's section lift (BEMGroup's rotational_augmentation; default on with "
+        "--pe0, the calibrated model, off with --airfoil)",
+    )
     parser.add_argument("--blades", required=True, type=int, help="number of blades")
     parser.add_argument(
         "--hub-ratio",
@@ -318,6 +325,14 @@ def check_arguments(args):
         raise ValueError("with --pe0, --geometry names the UIUC geometry to run beside it")
 
 
+def uses_augmentation(args):
+    """Whether the model has rotational augmentation: as ``--rotational-augmentation`` says, by
+    default with ``--pe0`` (the calibrated spanwise-section model) and not with ``--airfoil``."""
+    if args.rotational_augmentation is None:
+        return args.pe0 is not None
+    return args.rotational_augmentation
+
+
 def measured_model(geometry, args, diameter, hub_ratio, polar):
     """The RotorModel of a measured ``geometry`` at ``diameter`` (m) with the tool's options."""
     return RotorModel.from_measured(
@@ -329,6 +344,7 @@ def measured_model(geometry, args, diameter, hub_ratio, polar):
         airfoil=polar,
         tip_loss=args.tip_loss,
         on_failure="report",
+        rotational_augmentation=uses_augmentation(args),
     )
 
 
@@ -389,6 +405,7 @@ def run(args):
         "altitude_m": args.altitude,
         "reynolds_floor": args.reynolds_floor,
         "drag_factor": args.drag_factor if args.pe0 is not None else None,
+        "rotational_augmentation": uses_augmentation(args),
         "files": files,
         "overall": overall_errors(files),
     }

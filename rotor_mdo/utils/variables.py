@@ -71,6 +71,11 @@ VARIABLES = {
     ),
     "alpha": ("rad", 0.1, "angle of attack at the stations"),
     "Cl": ("unitless", 1.0, "lift coefficient at the stations"),
+    "Cl_2d": (
+        "unitless",
+        1.0,
+        "the 2-D polar's lift coefficient at the stations, before rotational augmentation",
+    ),
     "Cd": ("unitless", 0.01, "drag coefficient at the stations"),
     "alpha_star": ("rad", 0.1, "angle of attack alpha* of the operating point"),
     "Cl_star": ("unitless", 1.0, "lift coefficient Cl* at the operating point"),

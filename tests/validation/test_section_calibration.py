@@ -20,7 +20,9 @@ import pytest
 from rotor_mdo.validation.apc_pe0 import SECTION_DRAG_FACTOR, SECTION_NCRIT
 
 SCRIPT = Path(__file__).resolve().parents[2] / "run_scripts" / "calibrate_sections.py"
-REACHED = {"CT": 0.0091, "CP": 0.0058, "eta_near_peak": 0.0325}
+REACHED = {"CT": 0.0076, "CP": 0.0046, "eta_near_peak": 0.0319}
+# The same model without rotational augmentation (the frozen constants are those of both).
+REACHED_WITHOUT_AUGMENTATION = {"CT": 0.0091, "CP": 0.0058, "eta_near_peak": 0.0325}
 CLARK_Y_PROPELLERS = ("apcsp_10x6", "apcff_4.2x4")
 
 
@@ -41,31 +43,44 @@ def test_the_frozen_model_reaches_the_calibrated_figures(calibration):
     means = calibration.mean_errors(errors)
     for key, reached in REACHED.items():
         assert means[key] <= reached, key
-    # The objective at the frozen factor (4.291 when calibrated; 4.674 with the XFOIL drag as is).
-    assert calibration.objective(errors) < 4.30
+    # The objective at the frozen factor (3.694 when calibrated; 4.185 with the XFOIL drag as is).
+    assert calibration.objective(errors) < 3.70
+
+
+def test_rotational_augmentation_lowers_every_error(calibration):
+    """Without its rotational augmentation the frozen model gives 0.0090, 0.0057 and 0.0324
+    (objective 4.291), with it 0.0075, 0.0045 and 0.0318 (3.694): each mean error falls."""
+    tool, data = calibration.load_tool(), calibration.DEFAULT_DATA
+    without = calibration.summary_errors(
+        calibration.propeller_summaries(tool, data, SECTION_DRAG_FACTOR, augmentation=False)
+    )
+    means = calibration.mean_errors(without)
+    for key, reached in REACHED_WITHOUT_AUGMENTATION.items():
+        assert REACHED[key] < means[key] <= reached, key
+    assert calibration.objective(without) > 4.29
 
 
 def test_thrust_is_under_predicted_where_the_errors_are_largest(calibration):
     """The signed errors say why no second constant lowers the lift (the tunnel's lift offset would):
-    at the frozen factor the model's thrust is low, not high, on six of the nine propellers, among
-    them the 4.2x4 and the 10x6 (the largest CT errors but the slow flyer's, which changes sign with
-    J) and the 10x5; a global lift reduction moves those further off."""
+    at the frozen factor the model's thrust is low, not high, on seven of the nine propellers, among
+    them the 4.2x4, the 10x6 and the 10x5 (the largest CT errors); a global lift reduction moves
+    those further off."""
     summaries = calibration.propeller_summaries(
         calibration.load_tool(), calibration.DEFAULT_DATA, SECTION_DRAG_FACTOR
     )
     signed = {folder: calibration.signed_errors(summary)["CT"][0] for folder, summary in summaries.items()}
-    assert sum(value < 0.0 for value in signed.values()) == 6
-    assert sum(signed.values()) / len(signed) < -0.003
+    assert sum(value < 0.0 for value in signed.values()) == 7
+    assert sum(signed.values()) / len(signed) < -0.004
     for folder in ("apcff_4.2x4", "apcsp_10x6", "apce_10x5"):
         assert signed[folder] < -0.006, folder
 
 
 def test_a_lift_factor_below_one_makes_the_objective_worse(calibration):
-    """Cl x 0.95 on every section at the frozen drag factor: 4.368 against 4.291."""
+    """Cl x 0.95 on every section at the frozen drag factor: 3.815 against 3.694."""
     errors = calibration.trial_errors(
         calibration.load_tool(), calibration.DEFAULT_DATA, 0.95, 0.0, SECTION_DRAG_FACTOR
     )
-    assert calibration.objective(errors) > 4.35
+    assert calibration.objective(errors) > 3.80
     assert calibration.mean_errors(errors)["CT"] > REACHED["CT"]
 
 
@@ -92,38 +107,32 @@ def test_the_breakdown_bands_j_by_thirds_of_its_largest_value(calibration):
 
 def test_ncrit_9_more_than_doubles_the_objective_on_the_clark_y_propellers(calibration):
     """``calibrate_sections.py --propellers apcsp_10x6 apcff_4.2x4`` (the two propellers with Clark-Y
-    sections, the only family with Ncrit-9 members): at Ncrit 5 the search ends at k = 1.40,
-    objective 7.2995; at Ncrit 9 at the lower end of its bracket, k = 0.81, objective 17.508 (18.164
+    sections, the only family with Ncrit-9 members): at Ncrit 5 the search ends at k = 1.37,
+    objective 5.501; at Ncrit 9 at the lower end of its bracket, k = 0.81, objective 15.446 (16.168
     at k = 1), the thrust low on both by 0.02-0.04."""
     tool, data = calibration.load_tool(), calibration.DEFAULT_DATA
-    five = calibration.propeller_errors(tool, data, 1.40, 5.0, CLARK_Y_PROPELLERS)
+    five = calibration.propeller_errors(tool, data, 1.37, 5.0, CLARK_Y_PROPELLERS)
     nine = calibration.propeller_errors(tool, data, 0.81, 9.0, CLARK_Y_PROPELLERS)
     assert set(nine) == set(CLARK_Y_PROPELLERS)
-    assert calibration.objective(five) < 7.300
-    assert calibration.objective(nine) > 17.50
+    assert calibration.objective(five) < 5.502
+    assert calibration.objective(nine) > 15.44
     summaries = calibration.propeller_summaries(tool, data, 0.81, 9.0, CLARK_Y_PROPELLERS)
     for folder, summary in summaries.items():
         assert calibration.signed_errors(summary)["CT"][0] < -0.02, folder
 
 
-def test_a_published_rotational_augmentation_meets_the_power_and_efficiency_targets(calibration):
-    """``calibrate_sections.py --rotational-augmentation``, Chaviaropoulos & Hansen's correction
-    (a trial of the script, not part of the model) at the frozen drag factor: mean |dCP| 0.0039 and
-    near-peak |d eta| 0.0265, within the targets 0.004 and 0.03; mean |dCT| 0.0066, still above 0.005;
-    objective 3.177 against the frozen model's 4.291."""
+def test_the_scripts_trial_of_the_models_correction_gives_the_models_errors(calibration):
+    """``calibrate_sections.py --rotational-augmentation``: Chaviaropoulos & Hansen's (a, h, n, m)
+    applied by the script's own trial sections (c/r and the blade angle from the PE0 file, on the
+    model without its correction) give the model's errors: two routes to the same correction, one
+    through the sections, the other through the BEM's sigma and blade angle."""
+    tool, data = calibration.load_tool(), calibration.DEFAULT_DATA
     coefficients = calibration.AUGMENTATION_TRIALS["Chaviaropoulos & Hansen 2000"]
-    summaries = calibration.augmented_summaries(
-        calibration.load_tool(), calibration.DEFAULT_DATA, coefficients
-    )
-    errors = calibration.summary_errors(summaries)
-    means = calibration.mean_errors(errors)
-    assert means["CP"] <= 0.0040 and means["eta_near_peak"] <= 0.0266
-    assert 0.005 < means["CT"] <= 0.0067
-    assert calibration.objective(errors) < 3.18
-    # The 4.2x4, the largest thrust error of the frozen model (-0.045 below a third of its largest J),
-    # gains most: -0.0124 there.
-    low_band = calibration.advance_ratio_breakdown(summaries["apcff_4.2x4"])["CT"][0][0]
-    assert -0.0125 < low_band < 0.0
+    trial = calibration.summary_errors(calibration.augmented_summaries(tool, data, coefficients))
+    model = calibration.propeller_errors(tool, data, SECTION_DRAG_FACTOR)
+    for folder, errors in model.items():
+        for key, value in errors.items():
+            assert trial[folder][key] == pytest.approx(value, rel=1e-6, abs=1e-9), (folder, key)
 
 
 @pytest.mark.parametrize("inflow_power", [0.0, 2.0])
@@ -164,12 +173,12 @@ def test_thin_electric_propellers_with_the_same_sections_need_blade_angle_change
     calibration,
 ):
     """``calibrate_sections.py --blade-angle``: on the 9x6 the PE0 blade angle would have to fall by
-    0.70 deg and on the 10x5 rise by 0.78 deg to zero their signed thrust errors; both have E63 to
+    0.46 deg and on the 10x5 rise by 1.00 deg to zero their signed thrust errors; both have E63 to
     NACA 4412 sections, so no global section constant removes both errors."""
     tool, data = calibration.load_tool(), calibration.DEFAULT_DATA
     nine_by_six = calibration.blade_angle_change(tool, data, "apce_9x6")[0]
     ten_by_five = calibration.blade_angle_change(tool, data, "apce_10x5")[0]
-    assert nine_by_six < -0.6 and ten_by_five > 0.7
+    assert nine_by_six < -0.4 and ten_by_five > 0.9
 
 
 def test_repeat_sweeps_agree_far_closer_than_the_model(calibration):

@@ -186,7 +186,8 @@ REPO_VALIDATION = VALIDATION_DATA
 
 def test_pe0_option_runs_the_sections_and_the_uiuc_geometry_beside_them(tool, tmp_path):
     """APC 10x7 slow flyer, seven sweeps: geometry, E63-to-APC12 sections and thickness from the PE0
-    file against UIUC's digitised geometry with the same sections, XFOIL's drag as is. Measured:
+    file against UIUC's digitised geometry with the same sections, XFOIL's drag as is, without
+    rotational augmentation (the comparison of docs/validation.md's blade-angle section). Measured:
     PE0 mean |dCT| 0.0114, |dCP| 0.0079, near-peak |d eta| 0.014; UIUC geometry 0.0266, 0.0179,
     0.168 (its blade angle is 2.2 deg lower at 0.75 R, docs/validation.md)."""
     folder = REPO_VALIDATION / "uiuc" / "apcsf_10x7"
@@ -195,12 +196,13 @@ def test_pe0_option_runs_the_sections_and_the_uiuc_geometry_beside_them(tool, tm
         "--pe0", str(REPO_VALIDATION / "apc_pe0" / "10x7SF-PERF.PE0"),
         "--geometry", str(folder / "apcsf_10x7_geom.txt"),
         "--performance", *sweeps, "--blades", "2", "--out", str(tmp_path), "--no-plots",
-        "--drag-factor", "1.0",
+        "--drag-factor", "1.0", "--no-rotational-augmentation",
     ]  # fmt: skip
     summary = tool.main(argv)
     written = json.loads((tmp_path / "summary.json").read_text())
     assert set(written) >= {"propeller", "geometry", "airfoil", "files", "overall", "uiuc_geometry"}
     assert written["geometry"] == "10x7SF-PERF.PE0" and "E63 to NACA_4412" in written["airfoil"]
+    assert written["rotational_augmentation"] is False
     beside = summary["uiuc_geometry"]
     assert beside["geometry"] == "apcsf_10x7_geom.txt" and len(beside["files"]) == len(sweeps)
     pe0, uiuc = summary["overall"], beside["overall"]
@@ -266,3 +268,18 @@ def test_points_whose_analysis_fails_are_listed_and_left_out_of_the_errors(tool)
     overall = tool.overall_errors([entry])
     assert overall["CT"]["count"] == len(solved)
     assert json.loads(json.dumps(entry))["CT_model"] == entry["CT_model"]
+
+
+def test_rotational_augmentation_is_on_for_the_pe0_model_and_off_for_one_airfoil(tool):
+    """The default follows the model: the calibrated PE0 section model has it, an --airfoil model
+    not; the flag overrides either."""
+    common = ["--performance", "x.txt", "--blades", "2"]
+    cases = {
+        ("--pe0", "a.PE0"): True,
+        ("--pe0", "a.PE0", "--no-rotational-augmentation"): False,
+        ("--geometry", "g.txt", "--airfoil", "NACA_4412"): False,
+        ("--geometry", "g.txt", "--airfoil", "NACA_4412", "--rotational-augmentation"): True,
+    }
+    for options, expected in cases.items():
+        args = tool.build_parser().parse_args([*options, *common])
+        assert tool.uses_augmentation(args) is expected, options
