@@ -295,3 +295,31 @@ def test_a_failed_node_is_nan_with_zero_partial_rows_in_the_component(naca_4412)
         rows = np.asarray(entry["J_fwd"]).reshape(2, NUM_RADIAL, -1)
         np.testing.assert_array_equal(rows[0], 0.0, err_msg=wrt)
         assert np.any(rows[1] != 0.0), wrt
+
+
+def test_report_mode_fails_nodes_alike_and_computes_the_others_as_alone():
+    """The unconverged case of test_node_outcomes (four iterations to 1e-10) with the correction:
+    modular and fused give the same status, NaN at the failed nodes, equal values at the others,
+    and those equal a model of the good nodes alone."""
+    from tests.bem.test_node_outcomes import NOT_CONVERGED_CASE, OUTPUTS, rotor_problem, run_nodes
+
+    Vx, rpm, altitude, options = NOT_CONVERGED_CASE
+    options = {**options, "rotational_augmentation": True}
+    modular, fused = (
+        run_nodes(rotor_problem(len(Vx), "NACA_4412", fused=form, **options), Vx, rpm, altitude)
+        for form in (False, True)
+    )
+    status = fused.get_val("status")
+    assert np.any(status != 0) and np.any(status == 0), status
+    np.testing.assert_array_equal(modular.get_val("status"), status)
+    good = status == 0
+    alone = run_nodes(
+        rotor_problem(int(good.sum()), "NACA_4412", **options), Vx[good], rpm[good], altitude[good]
+    )
+    for name in OUTPUTS:
+        for problem in (modular, fused):
+            assert np.isnan(problem.get_val(name)[~good]).all(), name
+        np.testing.assert_allclose(
+            modular.get_val(name)[good], fused.get_val(name)[good], rtol=1e-12, err_msg=name
+        )
+        np.testing.assert_allclose(fused.get_val(name)[good], alone.get_val(name), rtol=1e-12, err_msg=name)
