@@ -381,13 +381,15 @@ def blade_angle_change(tool, data, folder, offset_deg=1.0):
     return -mid / slope, mid, slope
 
 
-def blade_angle_report(tool, data):
+def blade_angle_report(tool, data, plot=None):
     """Print per propeller the blade angle at 0.75 R of the PE0 file and of UIUC's digitised geometry
-    and :func:`blade_angle_change`."""
+    and :func:`blade_angle_change`; with ``plot`` (a path) also draw the change against the
+    UIUC-minus-PE0 difference."""
     print(
         f"blade angle at 0.75 R (deg) and the PE0 blade-angle change zeroing the mean dCT, "
         f"k = {SECTION_DRAG_FACTOR}:"
     )
+    rows = []
     for folder, pe0 in DEVELOPMENT:
         apc = uiuc_validation.read_apc_pe0(data / "apc_pe0" / pe0)
         pe0_angle = np.degrees(np.interp(0.75, apc.station_radius / apc.radius, apc.twist))
@@ -395,11 +397,49 @@ def blade_angle_report(tool, data):
         uiuc = read_uiuc_geometry(measured[0]) if measured else None
         uiuc_angle = np.degrees(np.interp(0.75, uiuc.r_over_radius, uiuc.beta)) if uiuc else float("nan")
         change, signed, slope = blade_angle_change(tool, data, folder)
+        rows.append((folder, pe0_angle, uiuc_angle, change))
         print(
             f"    {folder:12s} PE0 {pe0_angle:6.2f}  UIUC {uiuc_angle:6.2f}  signed dCT {signed:+.4f}, "
             f"d(dCT)/d(angle) {slope:+.4f} per deg, change to zero it {change:+.2f} deg",
             flush=True,
         )
+    if plot is not None:
+        plot_blade_angle_changes(rows, plot)
+        print(f"wrote {plot}")
+
+
+def plot_blade_angle_changes(rows, path):
+    """The blade-angle change that zeroes each propeller's thrust error against UIUC's digitised
+    angle less APC's at 0.75 R, thin-electric propellers (one family of sections) apart."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.2))
+    for folder, pe0_angle, uiuc_angle, change in rows:
+        if not np.isfinite(uiuc_angle):
+            continue
+        thin_electric = folder.startswith("apce_")
+        axes.plot(
+            uiuc_angle - pe0_angle,
+            change,
+            "o" if thin_electric else "s",
+            color="C0" if thin_electric else "C1",
+        )
+        axes.annotate(folder.split("_", 1)[1], (uiuc_angle - pe0_angle, change), textcoords="offset points",
+                      xytext=(5, 4), fontsize=8)  # fmt: skip
+    axes.plot([], [], "o", color="C0", label="thin electric (E63 to NACA 4412)")
+    axes.plot([], [], "s", color="C1", label="Sport, slow flyer, 4.2x4")
+    axes.axhline(0.0, color="0.6", lw=0.8)
+    axes.set_xlabel("UIUC digitised minus APC PE0 blade angle at 0.75 R (deg)")
+    axes.set_ylabel("PE0 blade-angle change zeroing the mean dCT (deg)")
+    axes.set_title("The frozen model's thrust error as a blade-angle difference", fontsize=10)
+    axes.legend(fontsize=8, loc="upper left")
+    axes.grid(True, alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
 
 
 def repeat_differences(data, rpm_tolerance=0.03, points=20):
@@ -536,6 +576,9 @@ def main(argv=None):
         help="print the blade-angle change that would zero each propeller's thrust error, then stop",
     )
     parser.add_argument(
+        "--plot", type=Path, default=None, help="with --blade-angle: also draw it into this PNG file"
+    )
+    parser.add_argument(
         "--repeatability",
         action="store_true",
         help="print the measured differences between repeat sweeps, then stop",
@@ -557,7 +600,7 @@ def main(argv=None):
         augmentation_report(tool, args.data)
         return
     if args.blade_angle:
-        blade_angle_report(tool, args.data)
+        blade_angle_report(tool, args.data, args.plot)
         return
     if args.repeatability:
         repeatability_report(args.data)
