@@ -113,6 +113,9 @@ class BEMGroup(om.Group):
         Vx and Vt without induction; modular only.
     Re, Cl, Cd : station shape, unitless
         Chord Reynolds number from W0 and the section coefficients; modular only.
+    Cl_2d : station shape, unitless
+        The 2-D polar's Cl before the rotating blade's correction; modular, with
+        ``rotational_augmentation`` only (docs/theory.md, "Rotational augmentation").
     phi, alpha : station shape, rad
         Inflow angle (eq. 37) and angle of attack twist + collective_pitch - phi; modular only.
     u_x, u_theta : station shape, m/s

@@ -153,11 +153,10 @@ def zero_lift_angles(polar, num_radial, reynolds=None):
     """The zero-lift angle alpha_0 (rad) of the section at every radial station: (num_radial,) at
     one Reynolds number, (len(reynolds), num_radial) at an array of them.
 
-    Cl of ``polar`` at Re = ``reynolds`` (default the largest of its data, ``polar.re_range[1]``:
-    at low Re a laminar separation bubble moves the viscous zero-lift angle by degrees, where the
-    potential flow that Cl_inv stands for has none): the first interval of the grid
-    ZERO_LIFT_SEARCH_DEG where Cl rises through zero, then ZERO_LIFT_NEWTON_STEPS Newton steps from
-    the linear interpolation in it. All Reynolds numbers in one polar call per step.
+    Cl of ``polar`` at Re = ``reynolds`` (default the largest of its data, ``polar.re_range[1]``):
+    the first interval of the grid ZERO_LIFT_SEARCH_DEG where Cl rises through zero, then
+    ZERO_LIFT_NEWTON_STEPS Newton steps from the linear interpolation in it. All Reynolds numbers
+    in one polar call per step.
 
     Raises
     ------
@@ -190,7 +189,7 @@ def zero_lift_angles(polar, num_radial, reynolds=None):
     below = rising.argmax(axis=1)  # (levels, stations)
     level_index, station_index = np.indices(below.shape)
     lower, upper = cl[level_index, below, station_index], cl[level_index, below + 1, station_index]
-    angle = grid[below] - lower * step * np.pi / 180.0 / (upper - lower)
+    angle = grid[below] - lower * (grid[1] - grid[0]) / (upper - lower)
     for _ in range(ZERO_LIFT_NEWTON_STEPS):
         value, slope = lift(angle[:, None, :])
         angle = angle - value[:, 0] / slope[:, 0]
@@ -200,13 +199,12 @@ def zero_lift_angles(polar, num_radial, reynolds=None):
 class ZeroLiftAngle:
     """alpha_0(Re) (rad) of a polar's sections at every radial station: :func:`zero_lift_angles` every
     ZERO_LIFT_RE_STEP_DECADES in log10 Re over the polar's data (``re_range``, within
-    ZERO_LIFT_RE_LIMITS) and
-    ZERO_LIFT_RE_MARGIN_DECADES beyond it at both ends, joined by cubic Hermite pieces in log10 Re
-    with finite-difference slopes, zero at the table's ends, and held constant beyond them: C1 in
-    Re everywhere, its partial exact. In the margins the polar is read at the end of its data, so
-    beyond the data alpha_0 is the end value (the library's polars hold their lift there too; the
-    thickness families' lift changes slowly below their data, by about 0.1 deg of alpha_0 per
-    decade).
+    ZERO_LIFT_RE_LIMITS) and ZERO_LIFT_RE_MARGIN_DECADES beyond it at both ends, joined by cubic
+    Hermite pieces in log10 Re with finite-difference slopes, zero at the table's ends, and held
+    constant beyond them: C1 in Re everywhere, its partial exact. In the margins the polar is read
+    at the end of its data, so beyond the data alpha_0 is the end value: the polar's own for the
+    library's polars, which hold their lift there too; the thickness families' lift keeps changing
+    below their data (alpha_0 by 0.5-2 deg per decade of Re), which the table does not follow.
 
     Parameters
     ----------
@@ -216,7 +214,8 @@ class ZeroLiftAngle:
 
     def __init__(self, polar):
         self.num_radial = polar.num_radial if has_sections(polar) else 1
-        data_low, data_high = np.clip(polar.re_range, *ZERO_LIFT_RE_LIMITS)
+        # A polar that states no range of data is read over the whole of ZERO_LIFT_RE_LIMITS.
+        data_low, data_high = np.clip(getattr(polar, "re_range", ZERO_LIFT_RE_LIMITS), *ZERO_LIFT_RE_LIMITS)
         low, high = np.log10(data_low), np.log10(data_high)
         if high > low:
             low, high = low - ZERO_LIFT_RE_MARGIN_DECADES, high + ZERO_LIFT_RE_MARGIN_DECADES
