@@ -103,6 +103,22 @@ def promoted_variables(with_shapes=False):
             if meta["prom_name"] == "thickness":
                 declared.setdefault("thickness", set()).add(meta["units"])
                 shapes.setdefault("thickness", set()).add(tuple(meta["shape"]))
+    # Rotational augmentation adds the modular chain's Cl_2d.
+    problem = om.Problem(reports=False)
+    group = BEMGroup(
+        num_nodes=NUM_NODES,
+        num_radial=NUM_RADIAL,
+        num_azimuthal=NUM_AZIMUTHAL,
+        airfoil=analytic_polar(),
+        rotational_augmentation=True,
+    )
+    problem.model.add_subsystem("rotor", group, promotes=["*"])
+    problem.setup()
+    problem.final_setup()
+    for _, meta in problem.model.list_outputs(prom_name=True, units=True, shape=True, out_stream=None):
+        if meta["prom_name"] == "Cl_2d":
+            declared.setdefault("Cl_2d", set()).add(meta["units"])
+            shapes.setdefault("Cl_2d", set()).add(tuple(meta["shape"]))
     return (declared, shapes) if with_shapes else declared
 
 
