@@ -12,7 +12,10 @@ estimate) to windmilling (Vx up to 0.8 Omega R), collective pitch offsets -30..+
 - batch vs node-alone differences in thrust and torque (must be 0): every node of a batch that
   failed, and one node per batch otherwise, rerun alone.
 
-Usage: python benchmarks/robustness_survey.py [--samples N] [--seed S]
+With ``--rotational-augmentation`` the rotors have BEMGroup's rotational augmentation (and the
+independent scan its residual).
+
+Usage: python benchmarks/robustness_survey.py [--samples N] [--seed S] [--rotational-augmentation]
 """
 
 import argparse
@@ -65,7 +68,7 @@ def random_conditions(rng, rotor, num_nodes):
     return Vx, rng.uniform(-30.0, 40.0, num_nodes)
 
 
-def analyse(rotor, polars, Vx, pitch, fused=True):
+def analyse(rotor, polars, Vx, pitch, fused=True, augmentation=False):
     """One batch (num_nodes = len(Vx)); returns the problem, or the AnalysisError."""
     problem = om.Problem(reports=False)
     n = len(Vx)
@@ -78,6 +81,7 @@ def analyse(rotor, polars, Vx, pitch, fused=True):
             airfoil=polars[rotor["airfoil"]],
             tip_loss=True,
             fused=fused,
+            rotational_augmentation=augmentation,
         ),
         promotes=["*"],
     )
@@ -96,11 +100,13 @@ def analyse(rotor, polars, Vx, pitch, fused=True):
     return problem, None
 
 
-def has_root_everywhere(problem, polar, num_blades):
+def has_root_everywhere(problem, polar, num_blades, augmentation=False):
     """Whether the numpy residual changes sign on (-pi, pi] at every station (independent scan)."""
     names = ("sigma", "twist", "radius", "axial_velocity", "tangential_velocity", "Re")
     values = [np.broadcast_to(problem.get_val(name), problem.get_val("Re").shape) for name in names]
-    residual = StationResidual(polar, num_blades, True, False, compiled=False)
+    residual = StationResidual(
+        polar, num_blades, True, False, compiled=False, rotational_augmentation=augmentation
+    )
     radii = (problem.get_val("rotor_radius")[0], problem.get_val("hub_radius")[0])
     phi = np.linspace(-np.pi, np.pi, SCAN_POINTS)
     rooted = []
@@ -111,7 +117,7 @@ def has_root_everywhere(problem, polar, num_blades):
     return np.array(rooted)
 
 
-def survey(num_samples, seed=0):
+def survey(num_samples, seed=0, augmentation=False):
     rng = np.random.default_rng(seed)
     polars = {name: load_polar(name) for name in AIRFOILS}
     counts = dict.fromkeys(
@@ -134,7 +140,7 @@ def survey(num_samples, seed=0):
         Vx, pitch_offsets = random_conditions(rng, rotor, NUM_NODES)
         pitch = pitch_offsets[0]  # one pitch per batch
         counts["points"] += NUM_NODES
-        problem, error = analyse(rotor, polars, Vx, pitch)
+        problem, error = analyse(rotor, polars, Vx, pitch, augmentation=augmentation)
         if error is None:
             counts["points computed"] += NUM_NODES
             outputs = np.concatenate([problem.get_val(name) for name in OUTPUTS])
@@ -144,8 +150,9 @@ def survey(num_samples, seed=0):
             message = str(error)
             if "no bracket" in message:
                 counts["no bracket"] += NUM_NODES
-                modular, _ = analyse(rotor, polars, Vx, pitch, fused=False)
-                rooted = has_root_everywhere(modular, polars[rotor["airfoil"]], rotor["num_blades"])
+                modular, _ = analyse(rotor, polars, Vx, pitch, fused=False, augmentation=augmentation)
+                airfoil = polars[rotor["airfoil"]]
+                rooted = has_root_everywhere(modular, airfoil, rotor["num_blades"], augmentation)
                 counts["no bracket with a sign change"] += NUM_NODES if rooted.all() else 0
             elif "reversed" in message:
                 counts["reversed-flow errors"] += NUM_NODES
@@ -154,7 +161,7 @@ def survey(num_samples, seed=0):
             alone_nodes = range(NUM_NODES)
         for node in alone_nodes:
             counts["nodes rerun alone"] += 1
-            alone, alone_error = analyse(rotor, polars, Vx[node : node + 1], pitch)
+            alone, alone_error = analyse(rotor, polars, Vx[node : node + 1], pitch, augmentation=augmentation)
             if alone_error is not None:
                 counts["points without a root"] += 1 if "no bracket" in str(alone_error) else 0
                 continue
@@ -171,11 +178,14 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=1500, help="random rotors (NUM_NODES points each)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--rotational-augmentation", action="store_true", help="BEMGroup(rotational_augmentation=True)"
+    )
     args = parser.parse_args()
     start = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # Re outside the data, on purpose
-        counts = survey(args.samples, args.seed)
+        counts = survey(args.samples, args.seed, args.rotational_augmentation)
     for name, value in counts.items():
         print(f"{name:>32}: {value}")
     print(f"{'time':>32}: {time.perf_counter() - start:.0f} s")

@@ -184,7 +184,9 @@ class StationResidual:
         evaluation = (self.polar if polar is None else polar).evaluate(alpha, stations.Re)
         if self.zero_lift is None:
             return evaluation, None
-        if subset is None:
+        if self.zero_lift.num_radial == 1:
+            radial = 0  # one section for the whole blade: any station shape
+        elif subset is None:
             radial = along_axis(np.arange(np.shape(alpha)[1]), 1, np.ndim(alpha))
         else:
             full_shape, index = subset

@@ -323,3 +323,25 @@ def test_report_mode_fails_nodes_alike_and_computes_the_others_as_alone():
             modular.get_val(name)[good], fused.get_val(name)[good], rtol=1e-12, err_msg=name
         )
         np.testing.assert_allclose(fused.get_val(name)[good], alone.get_val(name), rtol=1e-12, err_msg=name)
+
+
+def test_the_residual_takes_stations_of_any_shape_with_one_polar(naca_4412):
+    """With one polar for the whole blade the correction needs no radial axis: R on flat station
+    arrays (an independent scan's) equals R on the same stations laid out as one node."""
+    from rotor_mdo.bem.station_residual import StationResidual, Stations
+
+    residual = StationResidual(naca_4412, 2, True, False, compiled=False, rotational_augmentation=True)
+    radius = HUB + (RADIUS - HUB) * SPAN
+    values = (
+        2 * CHORD / (2 * np.pi * radius),
+        TWIST,
+        radius,
+        np.full(NUM_RADIAL, 3.0),
+        500.0 * radius,
+        1e5 + 0 * SPAN,
+    )
+    phi = np.linspace(0.05, 0.6, NUM_RADIAL)
+    flat = residual.residual(phi, Stations(*values), (RADIUS, HUB))
+    laid_out = residual.residual(phi[None, :], Stations(*(v[None, :] for v in values)), (RADIUS, HUB))
+    np.testing.assert_array_equal(flat, laid_out[0])
+    assert np.all(np.isfinite(flat))
