@@ -8,7 +8,9 @@ tip station's inflow angle it prints the largest step-to-step change against the
 shows as a ratio far above the few that curvature explains) and plots the sweeps into
 docs/images/continuity_sweeps.png.
 
-Usage: python run_scripts/continuity_sweeps.py [--points N] [--out DIR]
+With ``--rotational-augmentation`` the rotor has BEMGroup's rotational augmentation.
+
+Usage: python run_scripts/continuity_sweeps.py [--points N] [--out DIR] [--rotational-augmentation]
 """
 
 import argparse
@@ -31,12 +33,18 @@ ROTOR_RADIUS, HUB_RADIUS = 0.75, 0.12
 CRUISE_SPEED = 25.0  # m/s
 
 
-def rotor_problem(num_nodes, polar):
+def rotor_problem(num_nodes, polar, augmentation=False):
     problem = om.Problem(reports=False)
     problem.model.add_subsystem(
         "bem",
         BEMGroup(
-            num_nodes=num_nodes, num_radial=NUM_RADIAL, num_blades=3, airfoil=polar, tip_loss=True, fused=True
+            num_nodes=num_nodes,
+            num_radial=NUM_RADIAL,
+            num_blades=3,
+            airfoil=polar,
+            tip_loss=True,
+            fused=True,
+            rotational_augmentation=augmentation,
         ),
         promotes=["*"],
     )
@@ -58,8 +66,8 @@ def windmilling_speed():
     return 1.2 * RPM * 2 * np.pi / 60 * ROTOR_RADIUS * np.tan(np.radians(BASE_TWIST[-1] + 5.0))
 
 
-def pitch_sweep(polar, offsets, Vx):
-    problem = rotor_problem(1, polar)
+def pitch_sweep(polar, offsets, Vx, augmentation=False):
+    problem = rotor_problem(1, polar, augmentation)
     problem.set_val("Vx", [Vx])
     out = {"thrust": [], "torque": [], "phi tip": []}
     for offset in offsets:
@@ -71,8 +79,8 @@ def pitch_sweep(polar, offsets, Vx):
     return {name: np.array(values) for name, values in out.items()}
 
 
-def speed_sweep(polar, speeds):
-    problem = rotor_problem(len(speeds), polar)
+def speed_sweep(polar, speeds, augmentation=False):
+    problem = rotor_problem(len(speeds), polar, augmentation)
     problem.set_val("twist", BASE_TWIST, units="deg")
     problem.set_val("Vx", speeds)
     problem.run_model()
@@ -93,9 +101,13 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=2000)
     parser.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "images"))
+    parser.add_argument(
+        "--rotational-augmentation", action="store_true", help="BEMGroup(rotational_augmentation=True)"
+    )
     args = parser.parse_args()
+    augmentation = args.rotational_augmentation
     polar = load_polar("NACA_4412")
-    hover = rotor_problem(1, polar)
+    hover = rotor_problem(1, polar, augmentation)
     hover.set_val("twist", BASE_TWIST, units="deg")
     hover.set_val("Vx", [0.0])
     hover.run_model()
@@ -106,12 +118,12 @@ def main():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         sweeps = {
-            "pitch offset, hover (deg)": (offsets, pitch_sweep(polar, offsets, 0.0)),
+            "pitch offset, hover (deg)": (offsets, pitch_sweep(polar, offsets, 0.0, augmentation)),
             f"pitch offset, cruise {CRUISE_SPEED:g} m/s (deg)": (
                 offsets,
-                pitch_sweep(polar, offsets, CRUISE_SPEED),
+                pitch_sweep(polar, offsets, CRUISE_SPEED, augmentation),
             ),
-            f"Vx (m/s), v_h = {v_h:.2f} m/s": (speeds, speed_sweep(polar, speeds)),
+            f"Vx (m/s), v_h = {v_h:.2f} m/s": (speeds, speed_sweep(polar, speeds, augmentation)),
         }
     fig, axes = plt.subplots(3, 3, figsize=(12, 9))
     for column, (label, (x, values)) in enumerate(sweeps.items()):
