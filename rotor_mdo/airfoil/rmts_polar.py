@@ -166,9 +166,13 @@ class CellPolynomials:
         return coefficients, corners_x, self._uniform_spacing[0], corners_y, self._uniform_spacing[1]
 
     def _cell(self, values, axis):
-        """Cell index of every value (end cells beyond the span) and its offset from the corner."""
+        """Cell index of every value (end cells beyond the span) and its offset from the corner;
+        complex-step safe (the cell from the real part, the offset carrying the imaginary part)."""
         corners = self._corners[axis]
         spacing = self._uniform_spacing[axis]
+        offset = values
+        if np.iscomplexobj(values):
+            values = values.real
         if spacing is None:
             # Counting the interior corners at or below the value clamps to the end cells by itself.
             cell = np.searchsorted(corners[1:], values, side="right")
@@ -179,7 +183,7 @@ class CellPolynomials:
             # (Truncation toward zero instead of floor only matters below the span: clamped to 0.)
             cell = ((values - corners[0]) * (1.0 / spacing)).astype(np.intp)
             np.clip(cell, 0, len(corners) - 1, out=cell)
-        return cell, values - corners[cell]
+        return cell, offset - corners[cell]
 
     @classmethod
     def stacked(cls, tables):
@@ -210,6 +214,8 @@ class CellPolynomials:
 
         Horner's scheme in y, then in x, carrying the derivative along (b' <- b' t + b, b <- b t + a):
         a few elementwise operations on the gathered coefficients, fast for any number of points.
+        Complex ``x`` or ``y`` (complex step) select the cells by their real parts and give the
+        polynomials' complex values.
         """
         cell_x, dx = self._cell(x, 0)
         cell_y, dy = self._cell(y, 1)
@@ -217,7 +223,7 @@ class CellPolynomials:
         last = self._order - 1
         # In place: the arrays are small, so allocations would cost more than the arithmetic.
         t = dy[:, None, None]
-        in_y = local[:, last].copy()  # (n, powers of x, outputs)
+        in_y = local[:, last].astype(np.result_type(local, dx, dy))  # (n, powers of x, outputs)
         d_in_y = np.zeros_like(in_y)
         for power in range(last - 1, -1, -1):
             d_in_y *= t

@@ -38,6 +38,7 @@ from rotor_mdo.airfoil.rmts_polar import CellPolynomials
 from rotor_mdo.airfoil.thickness_family import (
     NUM_OUTPUTS,
     REYNOLDS_BLEND_WIDTH,
+    as_real_or_complex,
     evaluate_surfaces,
     surface_points,
 )
@@ -133,9 +134,13 @@ class SpanwisePolar(Polar):
         return cls(families, [inner] * count, [outer] * count, blend, thickness, name, drag_factor)
 
     def _checked_thickness(self, thickness):
-        thickness = np.asarray(thickness, dtype=float)
+        """``thickness`` as floats, or complex where its imaginary parts (a complex step) are not
+        all zero; checked (on the real parts)."""
+        thickness = as_real_or_complex(thickness)
+        if np.iscomplexobj(thickness) and not np.any(thickness.imag):
+            thickness = thickness.real.copy()
         expected = self._weights.shape[1:]
-        if thickness.shape != expected or not np.all(np.isfinite(thickness)) or thickness.min() <= 0:
+        if thickness.shape != expected or not np.all(np.isfinite(thickness)) or np.real(thickness).min() <= 0:
             raise ValueError(
                 f"{self.name}: thickness must be {expected} finite positive ratios, got {thickness}"
             )
@@ -149,7 +154,8 @@ class SpanwisePolar(Polar):
         self._tables = None
 
     def with_thickness(self, thickness):
-        """These sections at thickness ratios ``thickness`` (num_radial,) (a new polar)."""
+        """These sections at thickness ratios ``thickness`` (num_radial,) (a new polar); complex
+        ``thickness`` (complex step) gives complex coefficients and partials (:meth:`evaluate`)."""
         if self._radial_index is not None:
             raise ValueError(f"{self.name}: a restricted polar has no radial thickness to replace")
         bound = copy.copy(self)
@@ -180,26 +186,24 @@ class SpanwisePolar(Polar):
         """Cl, Cd and their partials (:class:`SectionEvaluation`) at the stations: ``alpha`` (rad) and
         ``Re`` of the station shape (or flat, for a :meth:`restricted` polar).
 
+        Complex-step safe: complex ``alpha``, ``Re`` or thickness ratios (:meth:`with_thickness`)
+        give complex results whose imaginary parts carry the step to first order, every branch (the
+        wrap of alpha, the knot cell, which end of the Re data, the t basis beyond the members)
+        taken on the real parts; the real parts are those of the real evaluation.
+
         Raises
         ------
         ValueError
             For non-finite alpha or Re, Re <= 0, or arrays that do not hold the stations.
-        TypeError
-            For complex alpha or Re: the sections are evaluated in real arithmetic, so a complex
-            step cannot pass through them (check derivatives by finite differences).
         """
-        if np.iscomplexobj(alpha) or np.iscomplexobj(Re):
-            raise TypeError(
-                f"{self.name}: spanwise sections are evaluated in real arithmetic; a complex step "
-                "cannot pass through them (check derivatives with method='fd')"
-            )
-        alpha, Re = np.broadcast_arrays(np.asarray(alpha, dtype=float), np.asarray(Re, dtype=float))
-        if not (np.isfinite(alpha).all() and np.isfinite(Re).all() and (Re > 0).all()):
+        alpha, Re = np.broadcast_arrays(as_real_or_complex(alpha), as_real_or_complex(Re))
+        if not (np.isfinite(alpha).all() and np.isfinite(Re).all() and (np.real(Re) > 0).all()):
             raise ValueError(f"{self.name}: alpha and Re must be finite and Re positive")
         radial = self._radial_stations(alpha.shape) if self._radial_index is None else self._radial_index
         if radial.size != alpha.size:
             raise ValueError(f"{self.name}: {alpha.size} points for {radial.size} restricted stations")
-        total = {name: np.zeros(alpha.size) for name in SectionEvaluation._fields}
+        dtype = np.result_type(alpha, Re, self.thickness)
+        total = {name: np.zeros(alpha.size, dtype) for name in SectionEvaluation._fields}
         for cells, limits, members in self._groups:
             points = surface_points(alpha.ravel(), Re.ravel(), limits)
             surfaces = evaluate_surfaces(cells, points)
@@ -220,8 +224,9 @@ class SpanwisePolar(Polar):
         """These sections as :class:`~rotor_mdo.airfoil.polar.SectionTables` for the compiled station
         kernels (built once per thickness), or None where the families do not share one uniform
         table of surfaces, for a :meth:`restricted` polar (the kernels take whole station arrays), or
-        where a subclass changes :meth:`evaluate` (the kernels would not see its change)."""
-        if type(self).evaluate is not SpanwisePolar.evaluate:
+        where a subclass changes :meth:`evaluate` (the kernels would not see its change), or at
+        complex thickness ratios (a complex step; the kernels are real)."""
+        if type(self).evaluate is not SpanwisePolar.evaluate or np.iscomplexobj(self.thickness):
             return None
         if self._tables is None and self._radial_index is None and len(self._groups) == 1:
             group, families = self._groups[0], self._family_list

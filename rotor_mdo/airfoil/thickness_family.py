@@ -99,10 +99,18 @@ def member_thickness(directory):
 def _reynolds_extension(x, slope, asymptote, width):
     """The blend of the module docstring: (f - f0 - n x, its d/dx, its d/ds) for offsets ``x`` in
     ln Re from the end of the data (negative below, positive above), end slopes ``slope`` s and
-    asymptotic slopes ``asymptote`` n. h(x) = sign(x) w (1 - exp(-|x| / w)), h'(x) = exp(-|x| / w)."""
-    decay = np.exp(-np.abs(x) / width)
-    h = np.sign(x) * width * (1.0 - decay)
+    asymptotic slopes ``asymptote`` n. h(x) = sign(x) w (1 - exp(-|x| / w)), h'(x) = exp(-|x| / w).
+    Complex-step safe: the sign is that of the real part and |x| = sign(x) x."""
+    sign = np.sign(np.real(x))
+    decay = np.exp(-(sign * x) / width)
+    h = sign * width * (1.0 - decay)
     return (slope - asymptote) * h, asymptote + (slope - asymptote) * decay, h
+
+
+def as_real_or_complex(x):
+    """``x`` as an array of floats, or of complex numbers where it is complex (complex step)."""
+    x = np.asarray(x)
+    return x if np.iscomplexobj(x) else x.astype(float, copy=False)
 
 
 def _combine(surfaces, weights):
@@ -122,10 +130,17 @@ class SurfacePoints(NamedTuple):
 
 def surface_points(alpha, Re, log_re_limits):
     """:class:`SurfacePoints` of flat ``alpha`` (rad, any real) and ``Re`` (> 0) for surfaces whose
-    data cover log10 Re in ``log_re_limits``."""
+    data cover log10 Re in ``log_re_limits``. Complex-step safe: the wrap and the clip act on the
+    real parts, and a clipped point holds the (real) end of the data."""
     log_re = np.log10(Re)
-    clipped = np.clip(log_re, *log_re_limits)
-    return SurfacePoints(wrap_angle(alpha), Re, log_re, clipped, log_re != clipped)
+    if np.iscomplexobj(log_re):
+        real = np.clip(log_re.real, *log_re_limits)
+        outside = log_re.real != real
+        clipped = np.where(outside, real, log_re)
+    else:
+        clipped = np.clip(log_re, *log_re_limits)
+        outside = log_re != clipped
+    return SurfacePoints(wrap_angle(alpha), Re, log_re, clipped, outside)
 
 
 def evaluate_surfaces(cells, points):
@@ -219,15 +234,28 @@ class ThicknessFamily:
 
     def thickness_basis(self, t):
         """The t-basis weights of the surfaces at the thickness ratios ``t`` (1-D), (len(t), surfaces),
-        and their d/dt; linear in t beyond the members (see the module docstring)."""
-        return self._weights(np.asarray(t, dtype=float))
+        and their d/dt; linear in t beyond the members (see the module docstring). Complex ``t``
+        (complex step) gives both to first order in its imaginary part (:meth:`_weights`)."""
+        t = np.asarray(t)
+        return self._weights(t if np.iscomplexobj(t) else t.astype(float, copy=False))
 
     def _weights(self, t):
-        """Basis weights of the surfaces at ``t`` (n, m) and their d/dt, linear beyond the members."""
+        """Basis weights of the surfaces at ``t`` (n, m) and their d/dt, linear beyond the members.
+
+        For complex ``t`` the clip acts on the real part: the weights B(c) + (t - c) B'(c) at c =
+        clip(Re t) are then B(Re t) + i Im t B'(Re t) between the members (first order, which is what
+        complex step reads) and exactly linear beyond them, and the slope gains i Im t B''(Re t)
+        between the members (none beyond, where it is constant)."""
         low, high = self.thickness[0], self.thickness[-1]
-        inside = np.clip(t, low, high)
+        inside = np.clip(np.real(t), low, high)
         slope = self._t_basis_slope(inside)
-        return self._t_basis(inside) + (t - inside)[:, None] * slope, slope
+        weights = self._t_basis(inside) + (t - inside)[:, None] * slope
+        if np.iscomplexobj(t):
+            between = (np.real(t) >= low) & (np.real(t) <= high)
+            slope_spline = self._t_basis_slope
+            curvature = slope_spline.derivative()(inside) if slope_spline.k > 0 else np.zeros_like(slope)
+            slope = slope + 1j * (np.where(between, np.imag(t), 0.0)[:, None] * curvature)
+        return weights, slope
 
     @property
     def cells(self):
@@ -247,17 +275,21 @@ class ThicknessFamily:
 
     def evaluate(self, alpha, Re, thickness):
         """Cl, Cd and their partials (:class:`FamilyEvaluation`) at ``alpha`` (rad, any real),
-        ``Re`` (> 0) and thickness ratio ``thickness`` (unitless), broadcast against each other.
+        ``Re`` (> 0) and thickness ratio ``thickness`` (unitless), broadcast against each other;
+        complex-step safe in each (see :meth:`combine`).
 
         Raises
         ------
         ValueError
             For non-finite inputs or Re <= 0.
         """
-        alpha, Re, t = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (alpha, Re, thickness)))
+        alpha, Re, t = np.broadcast_arrays(*(as_real_or_complex(x) for x in (alpha, Re, thickness)))
         shape = alpha.shape
         if not (
-            np.isfinite(alpha).all() and np.isfinite(t).all() and np.isfinite(Re).all() and (Re > 0).all()
+            np.isfinite(alpha).all()
+            and np.isfinite(t).all()
+            and np.isfinite(Re).all()
+            and (np.real(Re) > 0).all()
         ):
             raise ValueError(f"{self.name}: alpha, Re and thickness must be finite and Re positive")
         points = surface_points(np.ravel(alpha), np.ravel(Re), self._log_re_limits)
@@ -279,10 +311,17 @@ class ThicknessFamily:
             is): :func:`evaluate_surfaces`.
         weights, d_weights : ndarray
             The t-basis weights at the points' thickness ratios and their d/dt, (points, surfaces).
+
+        Complex surfaces, weights or Re (complex step) give complex results: the branches (which
+        end of the data, the extension's sign) are taken on the real parts, the arithmetic carries
+        the imaginary parts.
         """
         values, d_a, d_r, mixed = surfaces
         f, f_a, f_r = _combine(values, weights), _combine(d_a, weights), _combine(d_r, weights)
         f_t = _combine(values, d_weights)
+        dtype = np.result_type(f, f_t, points.log_re)
+        if dtype.kind == "c":
+            f, f_a, f_r, f_t = (v.astype(dtype, copy=False) for v in (f, f_a, f_r, f_t))
         # Per unit ln Re from here on: d/d log10 Re = ln 10 d/d ln Re.
         f_x = f_r / LN_10
         outside = points.outside
@@ -294,7 +333,7 @@ class ThicknessFamily:
             s_t = _combine(d_r[outside], dw) / LN_10
             x = ((points.log_re[outside] - points.clipped[outside]) * LN_10)[:, None]
             low, high = self.reynolds_slopes
-            asymptote = np.where(x < 0, low, high)
+            asymptote = np.where(np.real(x) < 0, low, high)
             offset, slope, h = _reynolds_extension(x, s, asymptote, REYNOLDS_BLEND_WIDTH)
             f[outside] += asymptote * x + offset
             f_a[outside] += s_a * h

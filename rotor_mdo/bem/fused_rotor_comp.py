@@ -197,7 +197,7 @@ class FusedRotorComp(om.ExplicitComponent):
         sections = "thickness" in self._geometry_inputs
         check_inputs(self, inputs, key, self.options["hub_loss"], not self._isa, sections)
         if sections:
-            self._station_residual.use_thickness(np.real(inputs["thickness"]))
+            self._station_residual.use_thickness(inputs["thickness"])
         if self._isa:
             air = isa_troposphere(inputs["altitude"], self)
             density, viscosity = air.density, air.dynamic_viscosity

@@ -148,6 +148,9 @@ class StationResidual:
     def __init__(self, polar, num_blades, tip_loss, hub_loss, compiled=True, rotational_augmentation=False):
         self.polar = polar
         self.base_polar = polar
+        # The polar of the bracketed search, which runs on real values: :attr:`polar` but at the
+        # real parts of complex-step thickness ratios (use_thickness).
+        self.search_polar = polar
         # The thickness ratios ``polar`` was last bound to (use_thickness), None before.
         self.thickness = None
         self.num_blades = num_blades
@@ -172,6 +175,8 @@ class StationResidual:
         if self.thickness is not None and np.array_equal(thickness, self.thickness):
             return
         self.polar = self.base_polar.with_thickness(thickness)
+        stepped = np.iscomplexobj(thickness) and np.any(np.imag(thickness))
+        self.search_polar = self.base_polar.with_thickness(np.real(thickness)) if stepped else self.polar
         self.thickness = np.array(thickness, copy=True)
         self.compiled_tables = self.polar.compiled_tables() if self.compiled else None
 
@@ -292,9 +297,9 @@ class StationResidual:
 
         def residual_fun(phi, index):
             if index is None:
-                return self.residual_and_slope(phi, real_stations, real_radii)
+                return self.residual_and_slope(phi, real_stations, real_radii, self.search_polar)
             subset = Stations(*(x[index] for x in flat))
-            restricted = self.polar.restricted(shape, index)
+            restricted = self.search_polar.restricted(shape, index)
             return self.residual_and_slope(phi, subset, real_radii, restricted, (shape, index))
 
         def start_offset(phi, index):

@@ -181,24 +181,17 @@ def test_fused_equals_modular_and_the_lift_is_the_formula(naca_4412, thin_electr
 @pytest.mark.parametrize("fused", [True, False], ids=["fused", "modular"])
 @pytest.mark.parametrize("sections", [False, True], ids=["one polar", "spanwise sections"])
 def test_totals_fwd_and_rev_match_complex_step(naca_4412, thin_electric_families, fused, sections):
-    """Against complex step with one polar; spanwise sections are evaluated in real arithmetic
-    only (SpanwisePolar raises a TypeError for complex input), so against central differences
-    there, at a tolerance of their truncation error."""
+    """Against complex step, with one polar and with spanwise sections (complex thickness
+    ratios included)."""
     polar = spanwise_sections(thin_electric_families) if sections else naca_4412
-    method, tolerance = (
-        ("fd", {"atol": 1e-5, "rtol": 2e-5}) if sections else ("cs", {"atol": 1e-9, "rtol": 1e-8})
-    )
     wrt = ["chord", "twist", "rpm", "Vx", "rotor_radius", "hub_radius", "collective_pitch", "density"]
     wrt += ["thickness"] if sections else []
     for mode in ("fwd", "rev"):
         problem = build(polar, fused, mode=mode)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            options = {"form": "central", "step": 1e-6} if sections else {}
-            data = problem.check_totals(
-                of=["thrust", "power"], wrt=wrt, method=method, out_stream=None, **options
-            )
-        assert_totals_match(data, **tolerance)
+            data = problem.check_totals(of=["thrust", "power"], wrt=wrt, method="cs", out_stream=None)
+        assert_totals_match(data, atol=1e-9, rtol=1e-8)
 
 
 def test_the_component_partials_match_complex_step(thin_electric_families):
