@@ -1,7 +1,7 @@
 """Complex step through BEMGroup with spanwise sections (no rotational augmentation): the analytic
 totals, fused and modular, forward and reverse, against check_totals(method='cs') for every
 (of, wrt) pair, the thickness ratios included; the compiled station kernels (real only) never see
-a complex number on the way."""
+a complex number on the way; PolarComp's partials with sections against complex step."""
 
 import warnings
 
@@ -10,12 +10,13 @@ import openmdao.api as om
 import pytest
 from numpy.exceptions import ComplexWarning
 
+from rotor_mdo.airfoil.polar_comp import PolarComp
 from rotor_mdo.airfoil.spanwise_polar import SpanwisePolar
 from rotor_mdo.bem import fused_analysis, station_residual
 from rotor_mdo.bem.bem_group import BEMGroup
 from rotor_mdo.geometry.blade_geometry_comp import span_fractions
 from tests.bem.bem_cases import HUB_RADIUS, NUM_RADIAL, ROTOR_RADIUS, RPM, flight_speeds
-from tests.helpers import assert_totals_match
+from tests.helpers import assert_totals_match, check_component_partials
 
 ADVANCE_RATIOS = (0.0, 0.35, 0.6)
 # Thin air (Re below the families' data inboard), sea-level air and warm water (Re above the data
@@ -109,3 +110,22 @@ def test_totals_match_complex_step(sections, fused, mode, monkeypatch):
     # The thickness partials are not trivially zero.
     for of in OF:
         assert np.abs(data[of, "thickness"]["J_fd"]).max() > 0
+
+
+def test_polar_comp_partials_match_complex_step(sections):
+    """PolarComp with spanwise sections: Cl and Cd in alpha, Re (beyond the data at both ends) and
+    thickness (beyond the members) against check_partials(method='cs')."""
+    rng = np.random.default_rng(5)
+    shape = (3, NUM_RADIAL)
+    low, high = np.log10(sections.re_range)
+    inputs = {
+        "alpha": rng.uniform(-1.0, 2.5, shape),  # negative, attached and post-stall
+        "Re": 10.0 ** rng.uniform(low - 0.7, high + 0.7, shape),
+        "thickness": sections.thickness * rng.uniform(0.9, 1.1, NUM_RADIAL),
+    }
+    component = PolarComp(num_nodes=3, num_radial=NUM_RADIAL, polar=sections)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ComplexWarning)
+        problem = check_component_partials(component, inputs, atol=1e-10, rtol=1e-9)
+    assert np.any(problem.get_val("Re") < sections.re_range[0])
+    assert np.any(problem.get_val("Re") > sections.re_range[1])
