@@ -55,70 +55,57 @@ SHAPES = {
 }
 
 
+def group_variables(only=None, **options):
+    """[(promoted name, units, shape)] of the inputs and outputs of a set-up BEMGroup(**options)
+    (only the names in ``only``, if given)."""
+    problem = om.Problem(reports=False)
+    problem.model.add_subsystem(
+        "rotor", BEMGroup(num_nodes=NUM_NODES, num_radial=NUM_RADIAL, **options), promotes=["*"]
+    )
+    problem.setup()
+    problem.final_setup()
+    model = problem.model
+    variables = model.list_inputs(prom_name=True, units=True, shape=True, out_stream=None)
+    variables += model.list_outputs(prom_name=True, units=True, shape=True, out_stream=None)
+    return [
+        (meta["prom_name"], meta["units"], tuple(meta["shape"]))
+        for _, meta in variables
+        if only is None or meta["prom_name"] in only
+    ]
+
+
 def promoted_variables(with_shapes=False):
     """{promoted name: declared units} (and {promoted name: shapes}) of BEMGroup over both
     formulations, both atmospheres and with and without B-splines (azimuthal stations, so that Vy
-    and Vz are there)."""
-    declared, shapes = {}, {}
+    and Vz are there); with spanwise sections (the thickness input) and rotational augmentation
+    (the modular chain's Cl_2d)."""
+    family = load_thickness_family("NACA_4412")
+    sections = SpanwisePolar(
+        {"NACA_4412": family},
+        ["NACA_4412"] * NUM_RADIAL,
+        ["NACA_4412"] * NUM_RADIAL,
+        np.zeros(NUM_RADIAL),
+        np.full(NUM_RADIAL, 0.12),
+    )
+    variables = []
     for fused in (False, True):
         for atmosphere in ("isa", "given"):
             for control_points in (None, NUM_CONTROL_POINTS):
-                problem = om.Problem(reports=False)
-                group = BEMGroup(
-                    num_nodes=NUM_NODES,
-                    num_radial=NUM_RADIAL,
+                variables += group_variables(
                     num_azimuthal=NUM_AZIMUTHAL,
                     airfoil=analytic_polar(),
                     num_control_points=control_points,
                     atmosphere=atmosphere,
                     fused=fused,
                 )
-                problem.model.add_subsystem("rotor", group, promotes=["*"])
-                problem.setup()
-                problem.final_setup()
-                model = problem.model
-                variables = model.list_inputs(prom_name=True, units=True, shape=True, out_stream=None)
-                variables += model.list_outputs(prom_name=True, units=True, shape=True, out_stream=None)
-                for _, meta in variables:
-                    declared.setdefault(meta["prom_name"], set()).add(meta["units"])
-                    shapes.setdefault(meta["prom_name"], set()).add(tuple(meta["shape"]))
-        # Sections that vary along the span add the thickness input.
-        family = load_thickness_family("NACA_4412")
-        sections = SpanwisePolar(
-            {"NACA_4412": family},
-            ["NACA_4412"] * NUM_RADIAL,
-            ["NACA_4412"] * NUM_RADIAL,
-            np.zeros(NUM_RADIAL),
-            np.full(NUM_RADIAL, 0.12),
-        )
-        problem = om.Problem(reports=False)
-        problem.model.add_subsystem(
-            "rotor",
-            BEMGroup(num_nodes=NUM_NODES, num_radial=NUM_RADIAL, airfoil=sections, fused=fused),
-            promotes=["*"],
-        )
-        problem.setup()
-        problem.final_setup()
-        for _, meta in problem.model.list_inputs(prom_name=True, units=True, shape=True, out_stream=None):
-            if meta["prom_name"] == "thickness":
-                declared.setdefault("thickness", set()).add(meta["units"])
-                shapes.setdefault("thickness", set()).add(tuple(meta["shape"]))
-    # Rotational augmentation adds the modular chain's Cl_2d.
-    problem = om.Problem(reports=False)
-    group = BEMGroup(
-        num_nodes=NUM_NODES,
-        num_radial=NUM_RADIAL,
-        num_azimuthal=NUM_AZIMUTHAL,
-        airfoil=analytic_polar(),
-        rotational_augmentation=True,
+        variables += group_variables(only=("thickness",), airfoil=sections, fused=fused)
+    variables += group_variables(
+        only=("Cl_2d",), num_azimuthal=NUM_AZIMUTHAL, airfoil=analytic_polar(), rotational_augmentation=True
     )
-    problem.model.add_subsystem("rotor", group, promotes=["*"])
-    problem.setup()
-    problem.final_setup()
-    for _, meta in problem.model.list_outputs(prom_name=True, units=True, shape=True, out_stream=None):
-        if meta["prom_name"] == "Cl_2d":
-            declared.setdefault("Cl_2d", set()).add(meta["units"])
-            shapes.setdefault("Cl_2d", set()).add(tuple(meta["shape"]))
+    declared, shapes = {}, {}
+    for name, units, shape in variables:
+        declared.setdefault(name, set()).add(units)
+        shapes.setdefault(name, set()).add(shape)
     return (declared, shapes) if with_shapes else declared
 
 
