@@ -53,7 +53,7 @@ from unittest import mock
 import numpy as np
 
 from rotor_mdo.airfoil.spanwise_polar import SpanwisePolar
-from rotor_mdo.bem.rotational_augmentation import ZeroLiftAngle, potential_lift, saturated_factor
+from rotor_mdo.bem.rotational_augmentation import ZeroLiftAngle, corrected_evaluation, saturated_factor
 from rotor_mdo.studies import uiuc_validation
 from rotor_mdo.validation.apc_pe0 import SECTION_DRAG_FACTOR, SECTION_NCRIT
 from rotor_mdo.validation.uiuc_geometry import read_uiuc_geometry
@@ -171,17 +171,9 @@ class TrialRotationalAugmentation(SpanwisePolar):
             self.station_factor[radial] * m * inflow ** (m - 1) * np.sin(self.station_twist[radial] - alpha)
         )
         factor, saturation_slope = saturated_factor(raw)
-        zero_lift, d_zero_lift_d_re = self.zero_lift.at(Re, radial)
-        potential, potential_slope = potential_lift(alpha, zero_lift)
-        gain = potential - result.cl
-        return result._replace(
-            cl=result.cl + factor * gain,
-            dcl_dalpha=(1.0 - factor) * result.dcl_dalpha
-            + factor * potential_slope
-            + saturation_slope * raw_slope * gain,
-            dcl_dre=(1.0 - factor) * result.dcl_dre - factor * potential_slope * d_zero_lift_d_re,
-            dcl_dt=(1.0 - factor) * result.dcl_dt,
-        )
+        corrected, gain = corrected_evaluation(result, alpha, self.zero_lift.at(Re, radial), factor)
+        # This f depends on alpha too (through the inflow angle): its share of dCl/dalpha.
+        return corrected._replace(dcl_dalpha=corrected.dcl_dalpha + saturation_slope * raw_slope * gain)
 
 
 def load_tool():

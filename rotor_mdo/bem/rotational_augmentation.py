@@ -105,6 +105,14 @@ def potential_lift(alpha, zero_lift_angle):
     return np.pi * np.sin(angle), 2.0 * np.pi * np.cos(angle)
 
 
+def corrected_lift(cl_2d, alpha, zero_lift_angle, factor):
+    """Cl = Cl_2D + f (Cl_inv - Cl_2D) for a given factor f: Cl, the gain Cl_inv - Cl_2D and
+    dCl/dalpha at fixed Cl_2D and f (1/rad; dCl/dalpha_0 is its negative)."""
+    inviscid, d_inviscid = potential_lift(alpha, zero_lift_angle)
+    gain = inviscid - cl_2d
+    return cl_2d + factor * gain, gain, factor * d_inviscid
+
+
 def rotating_lift(cl_2d, alpha, sigma, blade_angle, zero_lift_angle, num_blades):
     """Cl = Cl_2D + f (Cl_inv - Cl_2D) and its partials (:class:`RotatingLift`).
 
@@ -112,13 +120,12 @@ def rotating_lift(cl_2d, alpha, sigma, blade_angle, zero_lift_angle, num_blades)
     ``num_blades`` as :func:`augmentation_factor`; ``zero_lift_angle`` alpha_0 (rad) of the section.
     """
     factor = augmentation_factor(sigma, blade_angle, num_blades)
-    inviscid, d_inviscid = potential_lift(alpha, zero_lift_angle)
-    gain = inviscid - cl_2d
+    cl, gain, d_alpha = corrected_lift(cl_2d, alpha, zero_lift_angle, factor.value)
     return RotatingLift(
-        cl=cl_2d + factor.value * gain,
+        cl=cl,
         d_cl_2d=1.0 - factor.value,
-        d_alpha=factor.value * d_inviscid,
-        d_zero_lift=-factor.value * d_inviscid,
+        d_alpha=d_alpha,
+        d_zero_lift=-d_alpha,
         d_sigma=gain * factor.d_sigma,
         d_blade_angle=gain * factor.d_blade_angle,
     )
@@ -132,21 +139,30 @@ class LiftGeometryPartials(NamedTuple):
     twist: np.ndarray
 
 
-def augmented_evaluation(evaluation, alpha, sigma, blade_angle, zero_lift, num_blades):
+def corrected_evaluation(evaluation, alpha, zero_lift, factor):
     """A polar evaluation (PolarEvaluation or SectionEvaluation) of the 2-D sections at ``alpha``
-    turned into the rotating sections': Cl and its partials in alpha, Re and the thickness ratio
-    replaced, Cd as it is; and the :class:`LiftGeometryPartials` of the new Cl. ``zero_lift`` is
+    with Cl corrected by a given factor f (:func:`corrected_lift`): Cl and its partials in alpha, Re
+    and the thickness ratio replaced, Cd as it is; and the gain Cl_inv - Cl_2D. ``zero_lift`` is
     (alpha_0, d alpha_0 / dRe) at the stations (:meth:`ZeroLiftAngle.at`)."""
     zero_lift_angle, d_zero_lift_d_re = zero_lift
-    lift = rotating_lift(evaluation.cl, alpha, sigma, blade_angle, zero_lift_angle, num_blades)
+    cl, gain, d_alpha = corrected_lift(evaluation.cl, alpha, zero_lift_angle, factor)
+    kept = 1.0 - factor
     changed = {
-        "cl": lift.cl,
-        "dcl_dalpha": lift.d_cl_2d * evaluation.dcl_dalpha + lift.d_alpha,
-        "dcl_dre": lift.d_cl_2d * evaluation.dcl_dre + lift.d_zero_lift * d_zero_lift_d_re,
+        "cl": cl,
+        "dcl_dalpha": kept * evaluation.dcl_dalpha + d_alpha,
+        "dcl_dre": kept * evaluation.dcl_dre - d_alpha * d_zero_lift_d_re,
     }
     if hasattr(evaluation, "dcl_dt"):
-        changed["dcl_dt"] = lift.d_cl_2d * evaluation.dcl_dt
-    return evaluation._replace(**changed), LiftGeometryPartials(lift.d_sigma, lift.d_blade_angle)
+        changed["dcl_dt"] = kept * evaluation.dcl_dt
+    return evaluation._replace(**changed), gain
+
+
+def augmented_evaluation(evaluation, alpha, sigma, blade_angle, zero_lift, num_blades):
+    """:func:`corrected_evaluation` with Chaviaropoulos & Hansen's f (:func:`augmentation_factor`),
+    and the :class:`LiftGeometryPartials` of the new Cl."""
+    factor = augmentation_factor(sigma, blade_angle, num_blades)
+    corrected, gain = corrected_evaluation(evaluation, alpha, zero_lift, factor.value)
+    return corrected, LiftGeometryPartials(gain * factor.d_sigma, gain * factor.d_blade_angle)
 
 
 def zero_lift_angles(polar, num_radial, reynolds=None):
