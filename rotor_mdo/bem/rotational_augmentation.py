@@ -23,6 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 from rotor_mdo.airfoil.spanwise_polar import has_sections
+from rotor_mdo.utils.shapes import along_axis
 
 # The constants of Chaviaropoulos & Hansen's correction: f = a (c/r)^h cos^n(theta).
 AUGMENTATION_SCALE = 2.2  # a
@@ -247,6 +248,18 @@ class ZeroLiftAngle:
             np.gradient(self.values, self.log_re, axis=0) if points > 1 else np.zeros_like(self.values)
         )
         self.slopes[[0, -1]] = 0.0
+
+    def at_stations(self, Re, subset=None):
+        """:meth:`at` the stations: ``Re`` of the station shape (radial axis 1), or of ``subset``
+        (station shape, flat indices of the stations given); with one section, of any shape."""
+        if self.num_radial == 1:
+            radial = 0
+        elif subset is None:
+            radial = along_axis(np.arange(np.shape(Re)[1]), 1, np.ndim(Re))
+        else:
+            shape, index = subset
+            radial = np.unravel_index(index, shape)[1]
+        return self.at(Re, radial)
 
     def at(self, Re, radial):
         """alpha_0 (rad) and d alpha_0 / dRe at chord Reynolds numbers ``Re`` of the radial stations

@@ -61,9 +61,8 @@ class RotationalAugmentationComp(om.ExplicitComponent):
         """The rotating lift and d alpha_0 / dRe at every station."""
         ndim = len(self._shape)
         alpha, Re = inputs["alpha"], inputs["Re"]
-        radial = along_axis(np.arange(self._shape[1]), 1, ndim)
         finite = np.isfinite(Re) & (np.real(Re) > 0)  # a failed node's NaN Re: evaluated at Re 1
-        zero_lift, d_zero_lift_d_re = self._zero_lift.at(np.where(finite, Re, 1.0), radial)
+        zero_lift, d_zero_lift_d_re = self._zero_lift.at_stations(np.where(finite, Re, 1.0))
         lift = rotating_lift(
             inputs["Cl_2d"],
             alpha,

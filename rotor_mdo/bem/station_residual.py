@@ -37,7 +37,6 @@ from rotor_mdo.utils.options import (
     declare_search_options,
     declare_station_options,
 )
-from rotor_mdo.utils.shapes import along_axis
 
 # The outcome of a flight condition (node) with ``on_failure="report"``: its ``status`` output.
 # Station outcomes (SOLVED, NO_BRACKET, NOT_CONVERGED) are those of the compiled search.
@@ -189,14 +188,7 @@ class StationResidual:
         evaluation = (self.polar if polar is None else polar).evaluate(alpha, stations.Re)
         if self.zero_lift is None:
             return evaluation, None
-        if self.zero_lift.num_radial == 1:
-            radial = 0  # one section for the whole blade: any station shape
-        elif subset is None:
-            radial = along_axis(np.arange(np.shape(alpha)[1]), 1, np.ndim(alpha))
-        else:
-            full_shape, index = subset
-            radial = np.unravel_index(index, full_shape)[1]
-        zero_lift = self.zero_lift.at(stations.Re, radial)
+        zero_lift = self.zero_lift.at_stations(stations.Re, subset)
         return augmented_evaluation(
             evaluation, alpha, stations.sigma, stations.twist, zero_lift, self.num_blades
         )
